@@ -1,0 +1,459 @@
+"""Leg inverse kinematics: joint angles that put both soles at given poses in the trunk frame.
+
+`LegIK` builds a fixed-base kinematic model of the robot: the root free joint is removed and the
+model is moved so that its world frame *is* the trunk frame, and everything that is not on a
+trunk-to-sole chain (arms, head, sensors, actuators) is dropped. Only the leg joints remain, so the
+arms and head cannot move (they do not change where the soles are). Nothing here assumes an
+analytic leg: hip axes that do not intersect (Wolfgang's 23 mm yaw-pitch offset) are fine.
+
+Two solvers share that model, the tolerances and the cost:
+
+- ``method="mink"`` (the default, general path): each iteration is one `mink.solve_ik` QP (daqp)
+  with a `FrameTask` per sole, a low-cost `PostureTask` towards the bent-knee seed and a
+  `ConfigurationLimit`.
+- ``method="newton"``: the same objective without the QP, a damped least-squares (Levenberg-
+  Marquardt) Gauss-Newton step in numpy on the sole-site Jacobians (`mujoco.mj_jacSite`),
+  followed by clipping to the joint limits. About an order of magnitude cheaper per iteration.
+
+Both warm-start from the previous solution and stop as soon as both soles are within tolerance.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Literal
+
+import mink
+import mujoco
+import numpy as np
+
+from qwalk.errors import ParameterError, RobotError
+
+if TYPE_CHECKING:
+    from qwalk.robots import Robot
+
+__all__ = ["IKMethod", "IKResult", "LegIK"]
+
+IKMethod = Literal["mink", "newton"]
+METHODS: tuple[str, ...] = ("mink", "newton")
+SIDES: tuple[str, str] = ("left", "right")
+TRUNK_POSE_TOLERANCE = 1e-9
+"""[m] and [rad]: how close the fixed-base world frame must come to the trunk frame."""
+QP_SOLVER = "daqp"
+"""The QP solver mink uses (the only one installed with qwalk)."""
+IK_DT = 1.0
+"""[s] Integration step of mink's differential IK; with task gain 1 a QP is a full Newton step."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class IKResult:
+    """The outcome of one `LegIK.solve`.
+
+    Attributes:
+        q: (n_left + n_right,) leg joint angles [rad] (or [m] for slide joints), in the order
+            ``robot.leg_joints["left"] + robot.leg_joints["right"]``.
+        position_error: [m] largest distance between a sole site and its target, by forward
+            kinematics of `q`.
+        rotation_error: [rad] largest rotation angle between a sole site and its target.
+        iterations: solver iterations used (0 when the warm start was already within tolerance).
+    """
+
+    q: np.ndarray
+    position_error: float
+    rotation_error: float
+    iterations: int
+
+    def __post_init__(self) -> None:
+        if self.q.ndim != 1:
+            raise ParameterError(f"IKResult.q must be one-dimensional, got shape {self.q.shape}")
+        if self.position_error < 0.0 or self.rotation_error < 0.0 or self.iterations < 0:
+            raise ParameterError("IKResult errors and iterations must be non-negative")
+
+
+def _leg_chain_bodies(spec: mujoco.MjSpec, robot: Robot) -> tuple[set[str], dict[str, list[str]]]:
+    """Bodies from the world down to each sole site, and the joints on each trunk-to-sole chain.
+
+    Returns:
+        The names of every body on a world-to-sole path, and per side the names of the joints
+        between the trunk body (exclusive) and the sole site's body (inclusive).
+    """
+    if spec.body(robot.trunk_body) is None:
+        raise RobotError(f"trunk body {robot.trunk_body!r} is not in the model of {robot.name}")
+    keep: set[str] = set()
+    chain_joints: dict[str, list[str]] = {}
+    for side in SIDES:
+        site = spec.site(robot.sole_sites[side])
+        if site is None:
+            raise RobotError(
+                f"sole site {robot.sole_sites[side]!r} is not in the model of {robot.name}"
+            )
+        body = site.parent
+        joints: list[str] = []
+        below_trunk = True
+        while body.name != "world":
+            keep.add(body.name)
+            if body.name == robot.trunk_body:
+                below_trunk = False
+            elif below_trunk:
+                joints.extend(j.name for j in body.joints)
+            body = body.parent
+        if below_trunk:
+            raise RobotError(
+                f"sole site {site.name!r} of {robot.name} is not below the trunk body "
+                f"{robot.trunk_body!r}"
+            )
+        chain_joints[side] = joints
+    return keep, chain_joints
+
+
+def _fixed_base_model(robot: Robot) -> mujoco.MjModel:
+    """The legs of `robot` on a fixed trunk: world frame = trunk frame, only leg joints.
+
+    Raises:
+        RobotError: a sole site or the trunk body is missing, a trunk-to-sole chain holds a joint
+            that is not a leg joint of that side (or misses one), or a joint sits above the trunk.
+    """
+    spec = robot.make_spec()
+    keep, chain_joints = _leg_chain_bodies(spec, robot)
+    for side in SIDES:
+        if sorted(chain_joints[side]) != sorted(robot.leg_joints[side]):
+            raise RobotError(
+                f"the joints from {robot.trunk_body!r} to sole site "
+                f"{robot.sole_sites[side]!r} of {robot.name} are {sorted(chain_joints[side])}, "
+                f"but its {side} leg joints are {sorted(robot.leg_joints[side])}"
+            )
+    for group in (
+        spec.sensors,
+        spec.actuators,
+        spec.keys,
+        spec.tendons,
+        spec.equalities,
+        spec.pairs,
+        spec.excludes,
+        spec.cameras,
+        spec.lights,
+    ):
+        for element in list(group):
+            spec.delete(element)
+    off_chain = [
+        child
+        for body in [spec.worldbody, *(spec.body(name) for name in keep)]
+        for child in body.bodies
+        if child.name not in keep
+    ]
+    for body in off_chain:
+        spec.delete(body)
+    leg_joint_names = {name for side in SIDES for name in robot.leg_joints[side]}
+    for joint in list(spec.joints):
+        if joint.type == mujoco.mjtJoint.mjJNT_FREE:
+            spec.delete(joint)
+        elif joint.name not in leg_joint_names:
+            raise RobotError(
+                f"joint {joint.name!r} of {robot.name} lies between the world and the trunk body"
+            )
+        elif joint.type not in (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE):
+            raise RobotError(f"leg joint {joint.name!r} of {robot.name} is not a hinge or slide")
+
+    # Move the top body so that the trunk lands on the world frame: top' = trunk⁻¹ · top.
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    trunk = model.body(robot.trunk_body).id
+    top_id = model.body_rootid[trunk]
+    top = spec.body(model.body(top_id).name)
+    trunk_quat_inv, top_pos, top_quat = np.empty(4), np.empty(3), np.empty(4)
+    mujoco.mju_negQuat(trunk_quat_inv, data.xquat[trunk])
+    mujoco.mju_rotVecQuat(top_pos, data.xpos[top_id] - data.xpos[trunk], trunk_quat_inv)
+    mujoco.mju_mulQuat(top_quat, trunk_quat_inv, data.xquat[top_id])
+    top.alt.type = mujoco.mjtOrientation.mjORIENTATION_QUAT
+    top.pos, top.quat = top_pos, top_quat
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    trunk = model.body(robot.trunk_body).id
+    if (
+        np.abs(data.xpos[trunk]).max() > TRUNK_POSE_TOLERANCE
+        or np.abs(data.xmat[trunk] - np.eye(3).ravel()).max() > TRUNK_POSE_TOLERANCE
+    ):
+        raise RobotError(f"cannot put the trunk of {robot.name} on the world frame")
+    return model
+
+
+class LegIK:
+    """Inverse kinematics of both legs for sole poses given in the trunk frame.
+
+    Example::
+
+        ik = LegIK(load_robot("wolfgang"))
+        left, right = walk_output.trunk_to_soles()
+        result = ik.solve(left, right)   # result.q: leg joint targets [rad]
+
+    The problem solved at each iteration, with ``e`` the 6-D pose error of each sole (position
+    [m], rotation [rad]), ``J`` its Jacobian and ``q*`` the bent-knee seed, is::
+
+        min_dq  Σ_soles |J dq - e|²  +  posture_cost² |q + dq - q*|²
+                + (damping + lm_damping · Σ|e|²) |dq|²
+        s.t.    q_min <= q + dq <= q_max
+
+    Args:
+        robot: the robot (only `make_spec`, `trunk_body`, `sole_sites`, `leg_joints`, `ik_seed`
+            and `name` are used).
+        method: ``"mink"`` (QP per iteration, default) or ``"newton"`` (damped least squares in
+            numpy with clipping to the joint limits).
+        iterations: at most this many iterations per `solve`.
+        position_tolerance: [m] stop once every sole is this close to its target.
+        rotation_tolerance: [rad] ... and this close in rotation angle.
+        damping: constant Levenberg-Marquardt damping [unitless, same scale as the squared costs].
+        lm_damping: error-dependent damping (scale of ``Σ|e|²``), which keeps steps towards
+            unreachable targets small.
+        posture_cost: weight of the posture task towards the seed; small, so that it only picks
+            a solution (bent knees) and barely biases the sole poses.
+
+    Raises:
+        ParameterError: an unknown method or a non-positive iteration count or tolerance.
+        RobotError: the robot's legs cannot be made into a fixed-base model (see messages).
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        *,
+        method: IKMethod = "mink",
+        iterations: int = 20,
+        position_tolerance: float = 1e-4,
+        rotation_tolerance: float = 1e-3,
+        damping: float = 1e-8,
+        lm_damping: float = 0.1,
+        posture_cost: float = 1e-3,
+    ) -> None:
+        if method not in METHODS:
+            raise ParameterError(f"unknown IK method {method!r}; choose one of {list(METHODS)}")
+        if iterations < 1:
+            raise ParameterError(f"iterations must be at least 1, got {iterations}")
+        if position_tolerance <= 0.0 or rotation_tolerance <= 0.0:
+            raise ParameterError("IK tolerances must be positive")
+        if damping < 0.0 or lm_damping < 0.0 or posture_cost < 0.0:
+            raise ParameterError("IK damping, lm_damping and posture_cost must be >= 0")
+        self.robot = robot
+        self.method: IKMethod = method
+        self.iterations = iterations
+        self.position_tolerance = position_tolerance
+        self.rotation_tolerance = rotation_tolerance
+        self.damping = damping
+        self.lm_damping = lm_damping
+        self.posture_cost = posture_cost
+
+        self.model = _fixed_base_model(robot)
+        model = self.model
+        names = robot.leg_joints["left"] + robot.leg_joints["right"]
+        joint_ids = np.array([model.joint(name).id for name in names])
+        self._qpos_adr = model.jnt_qposadr[joint_ids]
+        self._dof_adr = model.jnt_dofadr[joint_ids]
+        self._site_ids = tuple(model.site(robot.sole_sites[side]).id for side in SIDES)
+        self._seed = model.qpos0.copy()
+        for name, angle in robot.ik_seed.items():
+            if name not in names:
+                raise RobotError(f"ik_seed joint {name!r} of {robot.name} is not a leg joint")
+            self._seed[model.jnt_qposadr[model.joint(name).id]] = angle
+        limited = model.jnt_limited.astype(bool)
+        self._q_min = np.where(limited, model.jnt_range[:, 0], -np.inf)[model.dof_jntid]
+        self._q_max = np.where(limited, model.jnt_range[:, 1], np.inf)[model.dof_jntid]
+        outside = [
+            model.joint(j).name
+            for j in range(model.njnt)
+            if not self._q_min[j] <= self._seed[j] <= self._q_max[j]
+        ]
+        if outside:
+            raise RobotError(f"ik_seed of {robot.name} is outside the limits of joints {outside}")
+
+        self._configuration = mink.Configuration(model)
+        self._data = self._configuration.data
+        self._sole_tasks = [
+            mink.FrameTask(
+                robot.sole_sites[side],
+                "site",
+                position_cost=1.0,
+                orientation_cost=1.0,
+                lm_damping=lm_damping,
+            )
+            for side in SIDES
+        ]
+        self._posture_task = mink.PostureTask(model, cost=posture_cost)
+        self._posture_task.set_target(self._seed)
+        self._tasks = [*self._sole_tasks, self._posture_task]
+        self._limits = [mink.ConfigurationLimit(model)]
+
+        # Preallocated buffers, and views into them and into MjData (whose arrays never move).
+        nv = model.nv
+        data = self._data
+        self._qpos = data.qpos
+        self._target_pos = np.zeros((2, 3))
+        self._target_rot = np.zeros((2, 3, 3))
+        self._target_quat = np.zeros((2, 4))
+        self._error = np.zeros(12)
+        self._jacobian = np.zeros((12, nv))
+        self._hessian = np.zeros((nv, nv))
+        self._identity = np.eye(nv)
+        self._gradient = np.zeros(nv)
+        self._step = np.zeros(nv)
+        self._rot_err = np.zeros((3, 3))
+        self._quat_err = np.zeros(4)
+        self._soles = tuple(
+            (
+                self._error[6 * i : 6 * i + 3],
+                self._error[6 * i + 3 : 6 * i + 6],
+                data.site_xpos[site],
+                data.site_xmat[site].reshape(3, 3),
+                self._target_pos[i],
+                self._target_rot[i],
+            )
+            for i, site in enumerate(self._site_ids)
+        )
+        self.reset()
+
+    def reset(self) -> None:
+        """Re-seed the next solve with the bent-knee seed `robot.ik_seed` (instead of warm)."""
+        self._configuration.update(self._seed)
+
+    def solve(self, trunk_to_left_sole: np.ndarray, trunk_to_right_sole: np.ndarray) -> IKResult:
+        """Leg joint angles that put the sole sites at the given poses in the trunk frame.
+
+        Starts from the previous solution (or the seed after `reset`). Never raises for an
+        unreachable target: it returns its best effort with the error it leaves.
+
+        Args:
+            trunk_to_left_sole: (4, 4) homogeneous pose [m] of the left sole site in the trunk
+                frame.
+            trunk_to_right_sole: (4, 4) the same for the right sole site.
+
+        Returns:
+            The joint angles and the remaining errors, measured by forward kinematics.
+        """
+        self._target_pos[0] = trunk_to_left_sole[:3, 3]
+        self._target_pos[1] = trunk_to_right_sole[:3, 3]
+        self._target_rot[0] = trunk_to_left_sole[:3, :3]
+        self._target_rot[1] = trunk_to_right_sole[:3, :3]
+        if self.method == "mink":
+            for task, quat, rot, pos in zip(
+                self._sole_tasks,
+                self._target_quat,
+                self._target_rot,
+                self._target_pos,
+                strict=True,
+            ):
+                mujoco.mju_mat2Quat(quat, rot.ravel())
+                task.transform_target_to_world = mink.SE3(wxyz_xyz=np.concatenate((quat, pos)))
+            step = self._mink_step
+        else:
+            step = self._newton_step
+        position_tol2 = self.position_tolerance**2
+        rotation_tol2 = self.rotation_tolerance**2
+        iterations = 0
+        position_err2, rotation_err2 = self._squared_errors()
+        while iterations < self.iterations and (
+            position_err2 > position_tol2 or rotation_err2 > rotation_tol2
+        ):
+            step()
+            iterations += 1
+            position_err2, rotation_err2 = self._squared_errors()
+        return IKResult(
+            q=self._qpos[self._qpos_adr],
+            position_error=math.sqrt(position_err2),
+            rotation_error=math.sqrt(rotation_err2),
+            iterations=iterations,
+        )
+
+    def sole_jacobian(self, q: np.ndarray) -> np.ndarray:
+        """(12, n_left + n_right) Jacobian of both sole sites at leg joint angles `q`.
+
+        This is the Jacobian the ``"newton"`` method steps with. Rows: left sole linear velocity
+        [m/s], left angular velocity [rad/s], then the same for the right sole, all in the trunk
+        frame (MuJoCo's world-aligned site Jacobian); columns: the joints in leg order. It does
+        not touch the solver's warm start.
+
+        Args:
+            q: (n_left + n_right,) leg joint angles [rad], in leg order.
+        """
+        data = mujoco.MjData(self.model)
+        data.qpos[self._qpos_adr] = q
+        mujoco.mj_kinematics(self.model, data)
+        jacobian = np.zeros((12, self.model.nv))
+        _site_jacobians(self.model, data, self._site_ids, jacobian)
+        return jacobian[:, self._dof_adr]
+
+    def _squared_errors(self) -> tuple[float, float]:
+        """Fill `self._error`; return the largest squared position [m²] and rotation [rad²] error.
+
+        The error of each sole is (target position - position, rotation vector of
+        target · current⁻¹), both in the trunk frame. It needs the forward kinematics of the
+        current joint angles in `self._data` (mink's `Configuration.update` or `mj_kinematics`).
+        """
+        rot_err, quat_err = self._rot_err, self._quat_err
+        for pos_error, rot_error, site_pos, site_rot, target_pos, target_rot in self._soles:
+            mujoco.mju_sub(pos_error, target_pos, site_pos)
+            mujoco.mju_mulMatMatT(rot_err, target_rot, site_rot)
+            mujoco.mju_mat2Quat(quat_err, rot_err.ravel())
+            mujoco.mju_quat2Vel(rot_error, quat_err, 1.0)
+        error = self._error
+        return (
+            max(mujoco.mju_dot(error[0:3], error[0:3]), mujoco.mju_dot(error[6:9], error[6:9])),
+            max(mujoco.mju_dot(error[3:6], error[3:6]), mujoco.mju_dot(error[9:12], error[9:12])),
+        )
+
+    def _mink_step(self) -> None:
+        """One mink QP step from the current joint angles, with forward kinematics after it."""
+        velocity = mink.solve_ik(
+            self._configuration,
+            self._tasks,
+            IK_DT,
+            QP_SOLVER,
+            damping=self.damping,
+            limits=self._limits,
+        )
+        self._configuration.integrate_inplace(velocity, IK_DT)
+
+    def _newton_step(self) -> None:
+        """One damped least-squares step on `self._error`, clipped to the joint limits, then FK.
+
+        ``dq = (JᵀJ + μ I)⁻¹ (Jᵀe + c² (q* - q))`` with ``c = posture_cost``,
+        ``μ = c² + damping + lm_damping·|e|²``, ``J`` the (12, nv) sole Jacobian and ``e`` the
+        (12,) sole error of `_squared_errors`.
+        """
+        model, data = self.model, self._data
+        jacobian, error, hessian, gradient = (
+            self._jacobian,
+            self._error,
+            self._hessian,
+            self._gradient,
+        )
+        qpos, step = self._qpos, self._step
+        _site_jacobians(model, data, self._site_ids, jacobian)
+        posture = self.posture_cost**2
+        mujoco.mju_mulMatTMat(hessian, jacobian, jacobian)
+        mujoco.mju_addToScl(
+            hessian.ravel(),
+            self._identity.ravel(),
+            posture + self.damping + self.lm_damping * mujoco.mju_dot(error, error),
+        )
+        mujoco.mju_mulMatTVec(gradient, jacobian, error)
+        mujoco.mju_sub(step, self._seed, qpos)
+        mujoco.mju_addToScl(gradient, step, posture)
+        mujoco.mju_cholFactor(hessian, 0.0)
+        mujoco.mju_cholSolve(step, hessian, gradient)
+        mujoco.mju_addTo(qpos, step)
+        np.minimum(qpos, self._q_max, out=qpos)
+        np.maximum(qpos, self._q_min, out=qpos)
+        mujoco.mj_kinematics(model, data)
+
+
+def _site_jacobians(
+    model: mujoco.MjModel, data: mujoco.MjData, site_ids: tuple[int, ...], out: np.ndarray
+) -> None:
+    """Write the world-aligned Jacobians [linear; angular] of the sites into `out` (6·n, nv).
+
+    Needs `mj_kinematics` of the current joint angles; it runs `mj_comPos` itself.
+    """
+    mujoco.mj_comPos(model, data)
+    for i, site in enumerate(site_ids):
+        mujoco.mj_jacSite(model, data, out[6 * i : 6 * i + 3], out[6 * i + 3 : 6 * i + 6], site)
