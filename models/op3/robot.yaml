@@ -89,7 +89,27 @@ ik_seed:
   r_ank_pitch: -0.65
   r_ank_roll: 0.0
 
-default_params: {}      # WalkParams overrides: decided by the walk engineer
+# WalkParams overrides (qwalk.params.WalkParams; the rest keep their defaults). Hand-tuned only
+# until the robot walks on the grass at 125 Hz; the optimizer does better. Timing and trunk shape
+# are Wolfgang's Opt-2022 values; lengths are the OP3's (trunk 0.21 m, feet 0.10 m apart), the
+# trunk does not bob (trunk_z_movement 0). x_bias cancels a forward creep when stepping in place;
+# y_speed_multiplier makes up for the lateral slip on grass.
+default_params:
+  freq: 1.98138
+  double_support_ratio: 0.03192
+  foot_distance: 0.10
+  foot_rise: 0.05
+  trunk_height: 0.21
+  trunk_pitch: 0.13486
+  trunk_pitch_p_coef_forward: 0.22241
+  trunk_pitch_p_coef_turn: 0.16552
+  trunk_phase: -0.00477
+  trunk_swing: 0.26477
+  trunk_x_offset: -0.01
+  trunk_y_offset: 0.0
+  trunk_z_movement: 0.0
+  x_bias: -0.002                # [m per step]
+  y_speed_multiplier: 1.2
 
 search_space:           # robot-specific ranges [lo, hi] (reference section 3.1, op3 row)
   trunk_height: [0.15, 0.25]

@@ -48,7 +48,29 @@ ik_seed:
   RAnklePitch: 0.545
   RAnkleRoll: -0.032
 
-default_params: {}      # WalkParams overrides: decided by the walk engineer
+# WalkParams overrides (qwalk.params.WalkParams; the rest keep their defaults). Hand-tuned only
+# until the robot walks on the grass at 125 Hz; the optimizer does better. The 13 optimized engine
+# parameters are the Opt-2022 Webots values of the Bit-Bots (the WalkParams defaults), written out
+# so that this file does not depend on the code's defaults. Node-level corrections: x_bias cancels
+# a forward creep of ~0.05 m/s when stepping in place; the speed multipliers make up for the
+# slip on grass.
+default_params:
+  freq: 1.98138
+  double_support_ratio: 0.03192
+  foot_distance: 0.15779
+  foot_rise: 0.06006
+  trunk_height: 0.39593
+  trunk_pitch: 0.13486
+  trunk_pitch_p_coef_forward: 0.22241
+  trunk_pitch_p_coef_turn: 0.16552
+  trunk_phase: -0.00477
+  trunk_swing: 0.26477
+  trunk_x_offset: -0.01776
+  trunk_y_offset: -0.00036
+  trunk_z_movement: 0.01679
+  x_bias: -0.0125               # [m per step]
+  x_speed_multiplier: 1.1
+  yaw_speed_multiplier: 1.15
 
 search_space:           # robot-specific ranges [lo, hi]
   trunk_height: [0.39, 0.43]

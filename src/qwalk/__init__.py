@@ -1,7 +1,60 @@
-"""qwalk: quintic-spline omnidirectional walking for humanoids, tuned in MuJoCo with Optuna."""
+"""qwalk: quintic-spline omnidirectional walking for humanoids, tuned in MuJoCo with Optuna.
+
+Importing the package registers the Gymnasium environment ``QuinticWalk-v0``. The engine side
+(``WalkParams``, ``WalkEngine``) is numpy only; the MuJoCo side is imported on first use, so the
+engine can be used and timed without MuJoCo.
+"""
 
 from __future__ import annotations
 
-from qwalk.errors import ParameterError, QwalkError, RobotError
+import importlib
+import os
+import sys
+from typing import Any
 
-__all__ = ["ParameterError", "QwalkError", "RobotError"]
+# MuJoCo picks its OpenGL backend once, at its first import: headless Linux needs EGL.
+if sys.platform.startswith("linux") and "DISPLAY" not in os.environ:
+    os.environ.setdefault("MUJOCO_GL", "egl")
+
+from qwalk.engine import WalkEngine, WalkOutput, WalkState
+from qwalk.envs import register_envs as _register_envs
+from qwalk.errors import ParameterError, QwalkError, RobotError
+from qwalk.params import WalkParams
+
+_register_envs()
+
+_LAZY = {
+    "WalkController": "qwalk.controller",
+    "EvaluationResult": "qwalk.evaluation",
+    "evaluate": "qwalk.evaluation",
+    "Robot": "qwalk.robots",
+    "list_robots": "qwalk.robots",
+    "load_robot": "qwalk.robots",
+    "WalkReport": "qwalk.walk",
+    "run_walk": "qwalk.walk",
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'qwalk' has no attribute {name!r}")
+
+
+__all__ = [
+    "EvaluationResult",
+    "ParameterError",
+    "QwalkError",
+    "Robot",
+    "RobotError",
+    "WalkController",
+    "WalkEngine",
+    "WalkOutput",
+    "WalkParams",
+    "WalkReport",
+    "WalkState",
+    "evaluate",
+    "list_robots",
+    "load_robot",
+    "run_walk",
+]

@@ -1,0 +1,62 @@
+# NAO V5 (Aldebaran / SoftBank Robotics): qwalk's own MJCF built from primitive shapes.
+# Schema: docs/CONTRACTS.md ("robot.yaml per built-in robot"); derivation: models/nao/README.md.
+# The hip yaw-pitch is ONE motor shared by both legs: LHipYawPitch and RHipYawPitch are coupled by
+# the joint equality `hip_yaw_pitch_coupling` (RHipYawPitch = LHipYawPitch). See README.md, "IK".
+name: nao
+team: Aldebaran (SoftBank Robotics)
+height: 0.57            # [m]
+licence: BSD-3-Clause (figures read from the ros-naoqi nao_robot nao_description URDF, NAO V5.0)
+source: >-
+  Figures (link masses, centres of mass, inertias, joint anchors, axes, limits, motor torques and
+  speeds, sole and IMU frames) read from the nao_description URDF (naoV50 generated URDF); the
+  MJCF is authored by qwalk from primitive shapes (see models/nao/README.md).
+model: nao.xml
+trunk_body: trunk
+
+legs:                   # hip to ankle
+  left: [LHipYawPitch, LHipRoll, LHipPitch, LKneePitch, LAnklePitch, LAnkleRoll]
+  right: [RHipYawPitch, RHipRoll, RHipPitch, RKneePitch, RAnklePitch, RAnkleRoll]
+
+sole_sites: {left: l_sole, right: r_sole}
+imu_site: imu
+foot_size: [0.16, 0.09]         # length x width [m] of the foot box
+standing_trunk_height: 0.30     # trunk origin above the sole plane in the `stand` keyframe [m]
+
+# Every non-leg actuated joint [rad]: at q = 0 the NAO arms point forward; shoulder pitch 1.45
+# lowers them beside the body, shoulder roll 0.15 keeps them off the thighs, head level.
+arm_pose:
+  LShoulderPitch: 1.45
+  LShoulderRoll: 0.15
+  LElbowYaw: -1.2
+  RShoulderPitch: 1.45
+  RShoulderRoll: -0.15
+  RElbowYaw: 1.2
+  HeadYaw: 0.0
+  HeadPitch: 0.0
+
+# Bent-knee seed = the leg angles of the `stand` keyframe (soles flat, 0.11 m apart, trunk 0.30 m
+# above them, centre of mass above the sole centres, LHipYawPitch = RHipYawPitch = 0). All pitch
+# axes are +y on both sides: hip pitch < 0, knee > 0, ankle pitch < 0 on both legs.
+ik_seed:
+  LHipYawPitch: 0.0
+  LHipRoll: 0.0094
+  LHipPitch: -0.4972
+  LKneePitch: 1.1457
+  LAnklePitch: -0.6485
+  LAnkleRoll: -0.0094
+  RHipYawPitch: 0.0
+  RHipRoll: -0.0094
+  RHipPitch: -0.4972
+  RKneePitch: 1.1457
+  RAnklePitch: -0.6485
+  RAnkleRoll: 0.0094
+
+default_params: {}      # WalkParams overrides (none yet: the IK does not know the coupling)
+
+search_space:           # robot-specific ranges [lo, hi], reference §3.1 (PPS "nao" row)
+  trunk_height: [0.28, 0.34]
+  foot_distance: [0.08, 0.16]
+  foot_rise: [0.05, 0.10]
+  trunk_x_offset: [-0.05, 0.05]
+  trunk_y_offset: [-0.05, 0.05]
+  trunk_z_movement: [0.0, 0.025]

@@ -1,0 +1,122 @@
+"""`WalkController`: the quintic walk as a policy, observation in, joint position targets out."""
+
+from __future__ import annotations
+
+import time
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from qwalk.engine import WalkEngine, WalkOutput
+from qwalk.errors import ParameterError
+from qwalk.ik import IKMethod, IKResult, LegIK
+
+if TYPE_CHECKING:
+    from collections.abc import Mapping
+
+    from qwalk.params import WalkParams
+    from qwalk.robots import Robot
+
+__all__ = ["WalkController"]
+
+DEFAULT_CONTROL_DT = 0.008
+"""Control period [s]: 125 Hz, the rate of the Bit-Bots walk and of ``QuinticWalk-v0``."""
+_US_PER_S = 1e6
+
+
+class WalkController:
+    """Walk engine plus leg IK, mapping a ``QuinticWalk-v0`` observation to an action.
+
+    One tick (:meth:`act`) takes the command ``(vx [m/s], vy [m/s], wz [rad/s])`` from
+    ``observation["command"]``, advances the :class:`~qwalk.engine.WalkEngine` by ``control_dt``,
+    solves the :class:`~qwalk.ik.LegIK` for the sole poses in the trunk frame
+    (``WalkOutput.trunk_to_soles()``) and returns one position target per actuator, in
+    ``robot.actuator_joints`` order: the IK solution for the leg joints, ``robot.arm_pose`` for the
+    others. The walk is open loop: only the command is read from the observation.
+
+    Example::
+
+        env = QuinticWalkEnv(robot)
+        controller = WalkController(robot, robot.default_params, control_dt=env.dt)
+        obs, _ = env.reset(options={"command": (0.15, 0.0, 0.0)})
+        for _ in range(1250):
+            obs, *_ = env.step(controller.act(obs))
+
+    Args:
+        robot: The robot; its ``actuator_joints``, ``leg_joints`` and ``arm_pose`` define the
+            action layout.
+        params: The walk parameters; ``None`` takes ``robot.default_params``.
+        control_dt: Period of :meth:`act` [s]; use the env's ``dt``.
+        ik_method: The :class:`~qwalk.ik.LegIK` solver: ``"newton"`` (the default: damped
+            least squares on MuJoCo's site Jacobians, about 5x cheaper than a QP, so that the
+            controller costs less than the physics) or ``"mink"`` (a QP per iteration, the general
+            path with limits as constraints; both agree on reachable targets).
+
+    Attributes:
+        stop: While true, the engine finishes its step and stands (the engine's ``stop`` flag).
+            A zero command without ``stop`` steps in place.
+        last_output: The engine's :class:`~qwalk.engine.WalkOutput` of the last tick (or None).
+        last_ik: The :class:`~qwalk.ik.IKResult` of the last tick (or None).
+        engine_us: Wall time of the engine in the last tick [µs].
+        ik_us: Wall time of the IK in the last tick [µs].
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        params: WalkParams | None = None,
+        *,
+        control_dt: float = DEFAULT_CONTROL_DT,
+        ik_method: IKMethod = "newton",
+    ) -> None:
+        if control_dt <= 0:
+            raise ParameterError(f"control_dt must be positive, got {control_dt}")
+        self.robot = robot
+        self.control_dt = control_dt
+        self.engine = WalkEngine(robot.default_params if params is None else params)
+        self.ik = LegIK(robot, method=ik_method)
+        actuators = robot.actuator_joints
+        legs = robot.leg_joints["left"] + robot.leg_joints["right"]
+        self._leg_index = np.array([actuators.index(name) for name in legs])
+        self._hold = np.zeros(len(actuators))
+        for name, angle in robot.arm_pose.items():
+            self._hold[actuators.index(name)] = angle
+        self.stop = False
+        self.last_output: WalkOutput | None = None
+        self.last_ik: IKResult | None = None
+        self.engine_us = 0.0
+        self.ik_us = 0.0
+
+    @property
+    def params(self) -> WalkParams:
+        """The engine's walk parameters (settable; they take effect at the next half step)."""
+        return self.engine.params
+
+    @params.setter
+    def params(self, params: WalkParams) -> None:
+        self.engine.params = params
+
+    def reset(self) -> None:
+        """Back to a standing start: engine idle, IK seeded with bent knees, ``stop`` cleared."""
+        self.engine.reset()
+        self.ik.reset()
+        self.stop = False
+        self.last_output = None
+        self.last_ik = None
+
+    def act(self, observation: Mapping[str, np.ndarray]) -> np.ndarray:
+        """One control tick: (nu,) joint position targets [rad] for ``observation["command"]``."""
+        vx, vy, wz = (float(c) for c in observation["command"])
+        start = time.perf_counter()
+        output = self.engine.update(self.control_dt, (vx, vy, wz), stop=self.stop)
+        # A stabilizer composes here: it corrects `output` from the observation before the IK.
+        trunk_to_left_sole, trunk_to_right_sole = output.trunk_to_soles()
+        engine_done = time.perf_counter()
+        result = self.ik.solve(trunk_to_left_sole, trunk_to_right_sole)
+        ik_done = time.perf_counter()
+        self.engine_us = (engine_done - start) * _US_PER_S
+        self.ik_us = (ik_done - engine_done) * _US_PER_S
+        self.last_output, self.last_ik = output, result
+        action = self._hold.copy()
+        action[self._leg_index] = result.q
+        return action

@@ -1,0 +1,379 @@
+"""The trial protocol of the paper (section 4): standing test, then four directions at rising speed.
+
+One *run* commands a direction at one speed for 10 s with the ramp 1/4, 1/2, full, 1/2, 1/4
+(1 s, 1 s, 6 s, 1 s, 1 s), then stops for 2 s. The achieved speed is the distance travelled along
+the direction divided by 7.5 s, the time integral of the ramp, so that perfect tracking scores the
+commanded speed. A *direction* raises the commanded speed by its increment until the robot falls or
+the achieved speed stops rising; its score is the best achieved speed.
+
+Two searches over speeds are offered: ``paper`` (the linear ladder of the reference) and ``fast``
+(a coarse-to-fine ladder that finds the same highest speed within one increment in fewer runs).
+
+Nothing in here raises because of the simulation: a diverging run, an unreachable IK target or a
+NaN counts as a fall, and its reason is recorded.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+
+import mujoco
+import numpy as np
+
+from qwalk.controller import WalkController
+from qwalk.envs.quintic_walk import QuinticWalkEnv
+from qwalk.params import WalkParams
+from qwalk.robots import Robot, load_robot
+
+DIRECTIONS: dict[str, tuple[float, float, float]] = {
+    "forward": (1.0, 0.0, 0.0),
+    "backward": (-1.0, 0.0, 0.0),
+    "sideward": (0.0, 1.0, 0.0),
+    "turn": (0.0, 0.0, 1.0),
+}
+"""Unit command per direction: (vx [m/s], vy [m/s], wz [rad/s])."""
+
+SCALARIZATION_WEIGHTS: dict[str, float] = {
+    "forward": 1.0,
+    "backward": 1.0,
+    "sideward": 2.0,
+    "turn": 0.2,
+}
+"""The paper's f = f_f + f_b + 2 f_s + 0.2 f_t."""
+
+PROTOCOLS = ("paper", "fast")
+
+AIR_HEIGHT = 1.0
+"""Trunk height of the steps in the air [m]: far from the floor for any robot here."""
+RESET_HEIGHT_OFFSET = 0.005
+"""Drop height of a reset [m]: the soles start just above the grass instead of inside it."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class ProtocolConfig:
+    """The numbers of the trial protocol; the defaults are the paper's."""
+
+    increments: dict[str, float] = field(
+        default_factory=lambda: {"forward": 0.05, "backward": 0.05, "sideward": 0.025, "turn": 0.25}
+    )
+    """Speed step per direction [m/s, m/s, m/s, rad/s]."""
+    ramp: tuple[tuple[float, float], ...] = (
+        (1.0, 0.25),
+        (1.0, 0.5),
+        (6.0, 1.0),
+        (1.0, 0.5),
+        (1.0, 0.25),
+    )
+    """(duration [s], fraction of the commanded speed) segments of one run."""
+    stop_seconds: float = 2.0
+    """Time after the ramp with the walk stopped; a fall then still counts [s]."""
+    standing_seconds: float = 3.0
+    """Length of the standing test; the stop command is held throughout [s]."""
+    fall_angle: float = math.radians(45.0)
+    """|roll| or |pitch| above this is a fall [rad]."""
+    max_steps_per_direction: int = 100
+    """Upper bound on the ladder length (the reference's 100 iterations)."""
+    ik_error_limit: float = 0.02
+    """An IK position error above this counts as a fall: the walk asked for the unreachable [m]."""
+    air_cycles: int = 2
+    """Full walk cycles in the air without gravity before a reset (one walking, one stopping)."""
+    control_hz: float = 125.0
+
+    @property
+    def distance_factor(self) -> float:
+        """Integral of the ramp fractions [s]: 7.5 s for the paper's ramp."""
+        return sum(duration * fraction for duration, fraction in self.ramp)
+
+    @property
+    def ramp_seconds(self) -> float:
+        return sum(duration for duration, _ in self.ramp)
+
+
+@dataclass(frozen=True, kw_only=True)
+class RunRecord:
+    """One run at one commanded speed."""
+
+    direction: str
+    commanded: float
+    achieved: float
+    fell: bool
+    sideways_drift: float
+    """Distance off the commanded axis at the end [m] (for turning: the translation)."""
+    yaw_drift: float
+    """Unwanted heading change at the end [rad] (0 for turning runs)."""
+    reason: str = ""
+
+
+@dataclass(frozen=True, kw_only=True)
+class EvaluationResult:
+    """What one trial of the protocol found for one parameter set."""
+
+    max_speeds: dict[str, float]
+    """Highest achieved speed per direction [m/s; rad/s for turn]."""
+    standing: bool
+    runs: tuple[RunRecord, ...]
+    sim_seconds: float
+    wall_seconds: float
+    reason: str = ""
+
+    @property
+    def scalarized(self) -> float:
+        return scalarize(self.max_speeds)
+
+    @property
+    def objectives(self) -> tuple[float, float, float, float]:
+        return tuple(self.max_speeds[name] for name in DIRECTIONS)  # type: ignore[return-value]
+
+    def to_dict(self) -> dict:
+        data = asdict(self)
+        data["scalarized"] = self.scalarized
+        return data
+
+
+def scalarize(max_speeds: dict[str, float]) -> float:
+    return sum(SCALARIZATION_WEIGHTS[name] * max_speeds[name] for name in DIRECTIONS)
+
+
+class _Trial:
+    """The simulation of one parameter set: one env and one controller, reused for every run."""
+
+    def __init__(self, robot: Robot, params: WalkParams, config: ProtocolConfig, seed: int) -> None:
+        self.robot = robot
+        self.params = params
+        self.config = config
+        self.env = QuinticWalkEnv(robot=robot, control_hz=config.control_hz)
+        self.controller = WalkController(robot, params, control_dt=self.env.dt)
+        self.seed = seed
+        self.sim_seconds = 0.0
+        self._gravity = self.env.model.opt.gravity.copy()
+
+    def reinitialise(self) -> None:
+        """Step in the air without gravity, then put the robot down in the pose of the params.
+
+        The air steps bring the joints into the walk's own posture for this parameter set, so the
+        first run starts as every later one does (the reference's initialisation).
+        """
+        env, model = self.env, self.env.model
+        obs, _ = env.reset(seed=self.seed, options={"params": self.params})
+        self.controller.reset()
+        model.opt.gravity[:] = 0.0
+        env.place_base(height=AIR_HEIGHT, pitch=self.params.trunk_pitch)
+        steps_per_cycle = max(1, round(1.0 / (self.params.freq * env.dt)))
+        for cycle in range(self.config.air_cycles):
+            env.set_command(0.1, 0.0, 0.0)
+            self.controller.stop = cycle == self.config.air_cycles - 1
+            for _ in range(steps_per_cycle):
+                obs, *_ = env.step(self.controller.act(obs))
+        self.controller.stop = True
+        model.opt.gravity[:] = self._gravity
+        self.reset_pose()
+
+    def reset_pose(self) -> None:
+        """Put the trunk at (0, 0, trunk_height + drop) pitched by trunk_pitch; keep the joints."""
+        height = self.params.trunk_height + RESET_HEIGHT_OFFSET
+        self.env.place_base(height=height, pitch=self.params.trunk_pitch)
+
+    def run(self, command: tuple[float, float, float]) -> _RunOutcome:
+        """Drive one ramped run (or, with a zero command, the standing test)."""
+        env, config = self.env, self.config
+        standing = not any(command)
+        schedule = (
+            [(config.standing_seconds, 0.0)]
+            if standing
+            else [*config.ramp, (config.stop_seconds, 0.0)]
+        )
+        self.controller.stop = standing
+        start_pos = env.data.qpos[:3].copy()
+        start_yaw = _yaw(env.data.qpos[3:7])
+        yaw_total, last_yaw = 0.0, start_yaw
+        obs = env.observation()
+        tick = 0
+        for duration, fraction in schedule:
+            env.set_command(*(fraction * c for c in command))
+            if fraction == 0.0:
+                self.controller.stop = True
+            for _ in range(round(duration / env.dt)):
+                obs, _, terminated, _, info = env.step(self.controller.act(obs))
+                tick += 1
+                yaw = info["base_rpy"][2]
+                yaw_total += _wrap(yaw - last_yaw)
+                last_yaw = yaw
+                reason = self._failure(info)
+                if reason or terminated:
+                    self.sim_seconds += tick * env.dt
+                    return _RunOutcome(np.zeros(3), 0.0, True, reason or "fell")
+        self.sim_seconds += tick * env.dt
+        travelled = env.data.qpos[:3] - start_pos
+        heading = _rotation_z(-start_yaw) @ travelled
+        return _RunOutcome(heading, yaw_total, False, "")
+
+    def _failure(self, info: dict) -> str:
+        data = self.env.data
+        if not np.all(np.isfinite(data.qpos)) or not np.all(np.isfinite(data.qvel)):
+            return "diverged: NaN in the state"
+        if data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0:
+            return "diverged: MuJoCo instability warning"
+        ik = self.controller.last_ik
+        if ik is not None and ik.position_error > self.config.ik_error_limit:
+            return f"IK failed: sole error {ik.position_error:.3f} m"
+        rpy = info["base_rpy"]
+        if abs(rpy[0]) > self.config.fall_angle or abs(rpy[1]) > self.config.fall_angle:
+            return "fell: trunk tilted beyond the fall angle"
+        if info["base_pos"][2] < 0.5 * self.params.trunk_height:
+            return "fell: trunk below half the trunk height"
+        return ""
+
+    def close(self) -> None:
+        self.env.close()
+
+
+@dataclass(frozen=True)
+class _RunOutcome:
+    translation: np.ndarray
+    """Travelled (x, y, z) in the start heading frame [m]."""
+    yaw: float
+    """Unwrapped heading change [rad]."""
+    fell: bool
+    reason: str
+
+
+def _yaw(quat_wxyz: np.ndarray) -> float:
+    w, x, y, z = quat_wxyz
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+def _wrap(angle: float) -> float:
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def _rotation_z(yaw: float) -> np.ndarray:
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _record(trial: _Trial, name: str, speed: float) -> RunRecord:
+    unit = DIRECTIONS[name]
+    command = tuple(speed * u for u in unit)
+    try:
+        outcome = trial.run(command)  # type: ignore[arg-type]
+    except (FloatingPointError, mujoco.FatalError) as error:
+        outcome = _RunOutcome(np.zeros(3), 0.0, True, f"diverged: {error}")
+    factor = trial.config.distance_factor
+    if name == "turn":
+        achieved, side, yaw_drift = (
+            outcome.yaw / factor,
+            float(np.linalg.norm(outcome.translation[:2])),
+            0.0,
+        )
+    else:
+        along = np.array(unit[:2])
+        achieved = float(outcome.translation[:2] @ along) / factor
+        side = float(abs(outcome.translation[:2] @ np.array([-along[1], along[0]])))
+        yaw_drift = float(outcome.yaw)
+    return RunRecord(
+        direction=name,
+        commanded=speed,
+        achieved=0.0 if outcome.fell else achieved,
+        fell=outcome.fell,
+        sideways_drift=side,
+        yaw_drift=yaw_drift,
+        reason=outcome.reason,
+    )
+
+
+def _ladder_paper(trial: _Trial, name: str, runs: list[RunRecord]) -> float:
+    """The reference's linear ladder: k = 1, 2, ... increments until a fall or no speed gain."""
+    increment = trial.config.increments[name]
+    best = 0.0
+    for k in range(1, trial.config.max_steps_per_direction + 1):
+        record = _record(trial, name, k * increment)
+        runs.append(record)
+        if record.fell:
+            trial.reinitialise()
+            break
+        if record.achieved < best:
+            break
+        best = record.achieved
+        trial.reset_pose()
+    return best
+
+
+def _ladder_fast(trial: _Trial, name: str, runs: list[RunRecord]) -> float:
+    """Coarse-to-fine: climb in strides of four increments, then refine the last stride one by one.
+
+    The refinement replays the paper's stopping rule inside the stride, so the result agrees with
+    the linear ladder within one increment when achieved speed rises with the command.
+    """
+    increment = trial.config.increments[name]
+    stride = 4
+    best, best_k, k = 0.0, 0, 0
+    while k + stride <= trial.config.max_steps_per_direction:
+        record = _record(trial, name, (k + stride) * increment)
+        runs.append(record)
+        if record.fell or record.achieved < best:
+            if record.fell:
+                trial.reinitialise()
+            else:
+                trial.reset_pose()
+            break
+        best, best_k, k = record.achieved, k + stride, k + stride
+        trial.reset_pose()
+    for fine in range(best_k + 1, best_k + stride):
+        record = _record(trial, name, fine * increment)
+        runs.append(record)
+        if record.fell:
+            trial.reinitialise()
+            break
+        if record.achieved < best:
+            break
+        best = record.achieved
+        trial.reset_pose()
+    return best
+
+
+_LADDERS: dict[str, Callable[[_Trial, str, list[RunRecord]], float]] = {
+    "paper": _ladder_paper,
+    "fast": _ladder_fast,
+}
+
+
+def evaluate(
+    robot: Robot | str,
+    params: WalkParams,
+    *,
+    protocol: str = "paper",
+    config: ProtocolConfig | None = None,
+    seed: int = 0,
+    directions: tuple[str, ...] = tuple(DIRECTIONS),
+) -> EvaluationResult:
+    """Run the trial protocol for one parameter set; the same inputs give the same numbers."""
+    if protocol not in _LADDERS:
+        raise ValueError(f"unknown protocol {protocol!r}; choose one of {', '.join(PROTOCOLS)}")
+    robot = load_robot(robot) if isinstance(robot, str) else robot
+    config = config or ProtocolConfig()
+    start = time.perf_counter()
+    trial = _Trial(robot, params, config, seed)
+    runs: list[RunRecord] = []
+    max_speeds = dict.fromkeys(DIRECTIONS, 0.0)
+    try:
+        trial.reinitialise()
+        standing = _record(trial, "forward", 0.0)
+        standing = RunRecord(**{**asdict(standing), "direction": "standing"})
+        runs.append(standing)
+        if not standing.fell:
+            for name in directions:
+                trial.reset_pose()
+                max_speeds[name] = _LADDERS[protocol](trial, name, runs)
+    finally:
+        trial.close()
+    return EvaluationResult(
+        max_speeds=max_speeds,
+        standing=not standing.fell,
+        runs=tuple(runs),
+        sim_seconds=trial.sim_seconds,
+        wall_seconds=time.perf_counter() - start,
+        reason="" if not standing.fell else f"not standing: {standing.reason}",
+    )
