@@ -129,3 +129,14 @@ def test_nao_hip_yaw_pitch_is_one_coupled_joint() -> None:
     right = data.qpos[model.jnt_qposadr[model.joint("RHipYawPitch").id]]
     assert left == pytest.approx(right, abs=1e-3)
     assert left == pytest.approx(-0.1, abs=0.02)  # the two half-motors meet halfway
+
+
+@pytest.mark.parametrize("name", ["nugus", "rfc2016"])
+def test_walks_forward_ten_seconds_with_defaults(name: str) -> None:
+    from qwalk.walk import run_walk
+
+    report = run_walk(name, None, (0.1, 0.0, 0.0), 10.0)
+    assert not report.fell
+    assert report.sim_time == pytest.approx(10.0, abs=0.05)
+    assert report.mean_velocity[0] > 0.05
+    assert abs(report.yaw) < 0.3

@@ -1,4 +1,23 @@
-<!-- draft -->
+<!--
+  Bez (UTRA, 18 DoF) - qwalk's own MuJoCo model, built from primitive shapes.
+
+  Figures (link masses, centres of mass, inertias) are read from the HLVS Bez PROTO; joint anchors,
+  axes, limits, link boxes and servo torque / speed from the UTRA bez_description URDF
+  (Apache-2.0, (c) UTRA). No file of theirs is copied here; see README.md.
+
+  Frames: every body frame is parallel to the trunk frame at q = 0 (x forward, y left, z up) with its
+  origin on its joint axis. The trunk frame is the URDF base_link (hip level; the URDF torso and the
+  PROTO robot frame are 0.156 m above it). Joint names are the URDF's, brackets and spaces included.
+
+  Servos (position actuators, kp = proportional gain [N m / rad], forcerange = stall torque):
+    MX-28 (14.8 V)  3.1 N m  7.02 rad/s  all 18 joints; kp 20 = 3.1 N m / 0.15 rad
+  The joint damping acts as the motor's back-EMF: a saturated servo reaches at most
+  forcerange / damping = 3.1 / 0.44 = 7.0 rad/s, its rated speed (stored in actuator_user[:, 0]).
+
+  No floor, no <option>: qwalk.robots adds the terrain and the 2 ms timestep.
+  Collision: feet contype=1 conaffinity=1; every other geom contype=2 conaffinity=0.
+-->
+
 <mujoco model="bez">
   <compiler angle="radian" autolimits="true"/>
   <size nuser_actuator="1"/>

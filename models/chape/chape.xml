@@ -1,4 +1,25 @@
-<!-- draft -->
+<!--
+  Chape (ITAndroids) - qwalk's own MuJoCo model, built from primitive shapes.
+
+  Figures (link masses, centres of mass, inertias) are read from the HLVS Chape PROTO; joint anchors,
+  axes, limits, link boxes and servo torque / speed from the ITAndroids chape_description URDF
+  (Apache-2.0, (c) ITAndroids). No file of theirs is copied here; see README.md.
+
+  Frames: every body frame is parallel to the trunk frame at q = 0 (x forward, y left, z up) with its
+  origin on its joint axis. The trunk frame is the URDF base_link (hip-yaw level; the URDF torso and
+  the PROTO robot frame are 0.12335 m above it). Joint names are the URDF's. At q = 0 the arms are
+  stretched sideways (T-pose).
+
+  Servos (position actuators, kp = proportional gain [N m / rad], forcerange = stall torque):
+    MX-28 class at 12 V (PROTO fields "MX24-torque/-vel")  2.5 N m  5.76 rad/s  all 20 joints;
+    kp 17 = 2.5 N m / 0.15 rad
+  The joint damping acts as the motor's back-EMF: a saturated servo reaches at most
+  forcerange / damping = 2.5 / 0.43 = 5.8 rad/s, its rated speed (stored in actuator_user[:, 0]).
+
+  No floor, no <option>: qwalk.robots adds the terrain and the 2 ms timestep.
+  Collision: feet contype=1 conaffinity=1; every other geom contype=2 conaffinity=0.
+-->
+
 <mujoco model="chape">
   <compiler angle="radian" autolimits="true"/>
   <size nuser_actuator="1"/>

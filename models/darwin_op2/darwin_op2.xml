@@ -1,4 +1,25 @@
-<!-- draft -->
+<!--
+  Darwin-OP / ROBOTIS OP2 (Robotis) - qwalk's own MuJoCo model, built from primitive shapes.
+
+  Figures (link masses, joint anchors, axes, limits, servo torque and speed) are read from the Robotis
+  robotis_op2_description URDF (Apache-2.0, (c) ROBOTIS). Its inertia tensors are placeholders
+  (ixx = iyy = 1 kg m^2, izz = 0, every centre of mass at the link origin), so the centres of mass and
+  inertias here are those of uniform solids filling our primitive shapes, with the URDF link masses.
+  No file of theirs is copied here; see README.md.
+
+  Frames: every body frame is parallel to the trunk frame at q = 0 (x forward, y left, z up) with its
+  origin on its joint axis. The trunk frame is the URDF base_link (hip-yaw level; the URDF torso is
+  0.0907 m above it). Joint names are the URDF's. At q = 0 the forearms point forward.
+
+  Servos (position actuators, kp = proportional gain [N m / rad], forcerange = stall torque):
+    MX-28 (URDF effort / velocity)  2.8 N m  5.65 rad/s  all 20 joints; kp 19 = 2.8 N m / 0.15 rad
+  The joint damping acts as the motor's back-EMF: a saturated servo reaches at most
+  forcerange / damping = 2.8 / 0.5 = 5.6 rad/s, its rated speed (stored in actuator_user[:, 0]).
+
+  No floor, no <option>: qwalk.robots adds the terrain and the 2 ms timestep.
+  Collision: feet contype=1 conaffinity=1; every other geom contype=2 conaffinity=0.
+-->
+
 <mujoco model="darwin_op2">
   <compiler angle="radian" autolimits="true"/>
   <size nuser_actuator="1"/>

@@ -1,6 +1,29 @@
 <!--
-HEADER
+  NAO V5 (Aldebaran) - qwalk's own MuJoCo model, built from primitive shapes.
 
+  Figures (link masses, centres of mass, inertias, joint anchors, axes, limits, motor torques and
+  speeds, sole and IMU frames) are read from the nao_description URDF (NAO V5.0, BSD). No file of
+  theirs is copied here; see README.md.
+
+  HipYawPitch: the real NAO has ONE motor for the hip yaw-pitch of both legs. Here LHipYawPitch
+  and RHipYawPitch are two hinges (axes (0, 1, -1)/sqrt2 and (0, 1, 1)/sqrt2, so equal angles are
+  mirror-symmetric) tied by the joint equality `hip_yaw_pitch_coupling` (RHipYawPitch =
+  LHipYawPitch). Each hinge has a position actuator with HALF the motor's torque, kp and damping,
+  so together they are the one motor; if they are commanded differently the joint settles at the
+  mean of the two targets. The leg IK must produce equal angles (README.md, "IK").
+
+  Frames: every body frame is parallel to the trunk frame at q = 0 (x forward, y left, z up) with
+  its origin on its joint axis; the trunk frame is the URDF torso frame.
+
+  Motors (position actuators, forcerange = URDF effort, kp [N m / rad], damping = effort/velocity):
+    hip_yaw_pitch  2 x 1.674 N m (one 3.348 N m motor), 4.16 rad/s, kp 2 x 12.5, damping 2 x 0.402
+    leg_3_348      3.348 N m, 4.16 rad/s  hip roll, ankle roll          kp 25  damping 0.804
+    leg_3_023      3.023 N m, 6.40 rad/s  hip pitch, knee, ankle pitch  kp 25  damping 0.472
+    arm_*          1.33-1.78 N m          shoulders, elbow yaw, head    kp 7.5 x effort (>= 10)
+  The rated speed of each motor is stored in actuator_user[:, 0] [rad/s].
+
+  No floor, no <option>: qwalk.robots adds the terrain and the 2 ms timestep.
+  Collision: feet contype=1 conaffinity=1; every other geom contype=2 conaffinity=0.
 -->
 <mujoco model="nao">
   <compiler angle="radian" autolimits="true"/>

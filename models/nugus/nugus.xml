@@ -1,6 +1,21 @@
 <!--
-HEADER
+  NUgus (NUbots) - qwalk's own MuJoCo model, built from primitive shapes.
 
+  Figures (link masses, joint anchors, axes, limits, servo torques, speeds and damping, bounding
+  boxes, sole and IMU frames) are read from the NUbots HLVS Webots PROTO (NUgusMain.proto, MIT /
+  Apache-2.0, (c) NUbots). No file of theirs is copied here; see README.md for how each figure was
+  used and where the PROTO is inconsistent.
+
+  Frames: every body frame is parallel to the trunk frame at q = 0 (x forward, y left, z up) with
+  its origin on its joint axis; the trunk frame is the PROTO's Robot frame (at hip-yaw height).
+
+  Servos (position actuators, kp [N m / rad], forcerange = stall torque), as the PROTO assigns them:
+    MX-106  10.0 N m  5.76 rad/s  all leg joints               kp 45    damping 1.23 (PROTO)
+    MX-64    7.3 N m  8.17 rad/s  shoulders, elbows, neck/head  kp 25.5  damping 0.65 (PROTO)
+  The rated no-load speed of each servo is stored in actuator_user[:, 0] [rad/s].
+
+  No floor, no <option>: qwalk.robots adds the terrain and the 2 ms timestep.
+  Collision: feet contype=1 conaffinity=1; every other geom contype=2 conaffinity=0.
 -->
 <mujoco model="nugus">
   <compiler angle="radian" autolimits="true"/>

@@ -52,7 +52,11 @@ ik_seed:
   right_ankle_pitch: -0.4494
   right_ankle_roll: 0.0264
 
-default_params: {}      # WalkParams overrides
+# WalkParams overrides of the built-in defaults, hand-tuned: the stand height and the narrowest
+# foot distance of the search range. Walks 0.15 m/s for 10 s at the command (0.1, 0, 0).
+default_params:
+  trunk_height: 0.47
+  foot_distance: 0.15
 
 search_space:           # robot-specific ranges [lo, hi], reference §3.1 (PPS "nugus" row)
   trunk_height: [0.40, 0.50]

@@ -1,6 +1,25 @@
 <!--
-HEADER
+  RFC2016 (01.RFC Berlin) - qwalk's own MuJoCo model, built from primitive shapes.
 
+  LICENCE: the figures come from the 01.RFC Berlin RFC2016 HLVS PROTO / URDF, licensed
+  CC BY-NC-SA 4.0 (attribution, NON-COMMERCIAL, share-alike). This model is a derived work of
+  those figures and is therefore CC BY-NC-SA 4.0 as well, not MIT like the rest of qwalk.
+  No file of theirs is copied here; see README.md.
+
+  Figures: link masses, centres of mass, inertias (PROTO physics), joint anchors, axes, limits,
+  servo torques, speeds and damping (PROTO HingeJointWithBacklash / RotationalMotor), bounding boxes.
+
+  Frames: every body frame is parallel to the trunk frame at q = 0 (x forward, y left, z up) with
+  its origin on its joint axis; the trunk frame is the PROTO torso Solid frame (= URDF base).
+
+  Servos (position actuators, kp [N m / rad], forcerange = stall torque), as the PROTO assigns them:
+    MX-106  10.0 N m  5.76 rad/s  hip roll, hip pitch, knee, foot pitch  kp 45    damping 1.23
+    MX-64    7.3 N m  8.17 rad/s  hip yaw, foot roll, shoulders           kp 25.5  damping 0.65
+    MX-28    3.1 N m  7.02 rad/s  elbows, head                            kp 12    damping 0.31
+  The rated no-load speed of each servo is stored in actuator_user[:, 0] [rad/s].
+
+  No floor, no <option>: qwalk.robots adds the terrain and the 2 ms timestep.
+  Collision: feet contype=1 conaffinity=1; every other geom contype=2 conaffinity=0.
 -->
 <mujoco model="rfc2016">
   <compiler angle="radian" autolimits="true"/>

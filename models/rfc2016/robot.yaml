@@ -54,7 +54,15 @@ ik_seed:
   RightFootPitch: 0.3627
   RightFootRoll: -0.0207
 
-default_params: {}      # WalkParams overrides
+# WalkParams overrides of the built-in defaults, hand-tuned on a small grid (trunk_height 0.37/0.39,
+# foot_distance 0.15/0.17, trunk_pitch 0/0.15/0.3, trunk_x_offset -0.02/0/0.02): the trunk must lean
+# forward (with trunk_pitch 0 and trunk_x_offset <= 0 it falls backwards within 1.3 s); this setting
+# has walking neighbours on every axis of the grid. Walks 0.12 m/s for 10 s at (0.1, 0, 0).
+default_params:
+  trunk_height: 0.37
+  foot_distance: 0.15
+  trunk_pitch: 0.15
+  trunk_x_offset: 0.02
 
 search_space:           # robot-specific ranges [lo, hi], reference §3.1 (PPS "rfc" row)
   trunk_height: [0.30, 0.40]

@@ -2,14 +2,24 @@
 
 from __future__ import annotations
 
+import os
+import platform
 import statistics
+import tempfile
 import time
+from collections.abc import Callable
+from pathlib import Path
 
 from qwalk.engine import WalkEngine
 from qwalk.errors import QwalkError
 from qwalk.params import WalkParams
 
-__all__ = ["bench_engine"]
+__all__ = ["SECTIONS", "bench_engine", "bench_loop", "bench_recipe", "bench_trial", "run_bench"]
+
+RECIPE_TRIALS = 1500
+"""The paper's recipe: 1000 multivariate + 500 independent MOTPE trials."""
+RECIPE_WORKERS = 2
+"""Workers of the projected recipe: the cores of the reference machine."""
 
 BENCH_COMMAND = (0.2, 0.0, 0.0)
 """The command of the engine benchmark (vx [m/s], vy [m/s], wz [rad/s])."""
@@ -65,3 +75,149 @@ def bench_engine(
         "seconds": seconds,
         "rate_hz": rate_hz,
     }
+
+
+def bench_loop(robot: str = "wolfgang", seconds: float = 10.0, repeats: int = 3) -> dict:
+    """The closed loop (controller + physics) walking forward at 0.2 m/s.
+
+    Returns µs per control tick split into engine, IK and ``env.step`` (physics substeps plus the
+    observation), the same for raw ``mj_step`` alone (the floor), their ratios, and the real-time
+    factor. The fastest of ``repeats`` runs is kept: the machine is shared.
+    """
+    import mujoco
+
+    from qwalk.robots import load_robot
+    from qwalk.walk import run_walk
+
+    loaded = load_robot(robot)
+    reports = [
+        run_walk(loaded, loaded.default_params, BENCH_COMMAND, seconds) for _ in range(repeats)
+    ]
+    best = min(reports, key=lambda report: report.wall_time)
+    model = loaded.make_model()
+    data = mujoco.MjData(model)
+    substeps = round(1.0 / (125.0 * model.opt.timestep))
+    mujoco.mj_step(model, data, nstep=100)
+    ticks = 500
+    start = time.perf_counter()
+    for _ in range(ticks):
+        mujoco.mj_step(model, data, nstep=substeps)
+    raw_physics_us = (time.perf_counter() - start) / ticks * 1e6
+    controller_us = best.engine_us + best.ik_us
+    return {
+        "robot": robot,
+        "engine_us": best.engine_us,
+        "ik_us": best.ik_us,
+        "env_step_us": best.physics_us,
+        "raw_physics_us": raw_physics_us,
+        "controller_over_physics": controller_us / best.physics_us,
+        "real_time_factor": best.sim_time / best.wall_time,
+        "fell": best.fell,
+    }
+
+
+def bench_trial(robot: str = "wolfgang", trials: int = 20, seed: int = 0) -> dict:
+    """Wall seconds per trial: ``trials`` mmotpe trials in one process, and one good trial.
+
+    The good trial is the robot's default parameter set under both protocols. The projection of
+    the 1500-trial recipe assumes :data:`RECIPE_WORKERS` workers at the measured mean.
+    """
+    from qwalk.evaluation import evaluate
+    from qwalk.optimize import StudyConfig, optimize
+    from qwalk.robots import load_robot
+
+    loaded = load_robot(robot)
+    good = {
+        protocol: evaluate(loaded, loaded.default_params, protocol=protocol, seed=seed)
+        for protocol in ("paper", "fast")
+    }
+    with tempfile.TemporaryDirectory() as folder:
+        config = StudyConfig(
+            robot=robot,
+            sampler="mmotpe",
+            storage=f"journal:///{Path(folder) / 'bench.log'}",
+            trials=trials,
+            seed=seed,
+        )
+        start = time.perf_counter()
+        optimize(config)
+        wall = time.perf_counter() - start
+        sim = _study_sim_seconds(config)
+    mean_trial = wall / trials
+    return {
+        "robot": robot,
+        "trials": trials,
+        "mean_trial_s": mean_trial,
+        "sim_s_per_wall_s": sim / wall,
+        "good_trial_paper_s": good["paper"].wall_seconds,
+        "good_trial_fast_s": good["fast"].wall_seconds,
+        "good_trial_paper_sim_s": good["paper"].sim_seconds,
+        "good_trial_fast_sim_s": good["fast"].sim_seconds,
+        "projected_recipe_h": mean_trial * RECIPE_TRIALS / RECIPE_WORKERS / 3600.0,
+    }
+
+
+def bench_recipe(robot: str = "wolfgang", trials: int = 50, jobs: int = 2, seed: int = 0) -> dict:
+    """``trials`` recipe trials with ``jobs`` worker processes on one study: wall s per trial."""
+    from qwalk.optimize import StudyConfig, optimize
+
+    with tempfile.TemporaryDirectory() as folder:
+        config = StudyConfig(
+            robot=robot,
+            sampler="recipe",
+            storage=f"journal:///{Path(folder) / 'recipe.log'}",
+            trials=trials,
+            jobs=jobs,
+            seed=seed,
+        )
+        start = time.perf_counter()
+        final = optimize(config)
+        wall = time.perf_counter() - start
+        sim = _study_sim_seconds(config)
+    return {
+        "robot": robot,
+        "trials": trials,
+        "jobs": jobs,
+        "complete": final.complete,
+        "wall_s": wall,
+        "mean_wall_s_per_trial": wall / trials,
+        "core_s_per_trial": wall * jobs / trials,
+        "sim_s_per_wall_s": sim / wall,
+        "projected_recipe_h": wall / trials * RECIPE_TRIALS / 3600.0,
+    }
+
+
+def _study_sim_seconds(config: object) -> float:
+    from qwalk.optimize import create_study
+
+    study = create_study(config)  # type: ignore[arg-type]
+    return sum(trial.user_attrs.get("sim_seconds", 0.0) for trial in study.get_trials())
+
+
+SECTIONS: dict[str, Callable[..., dict]] = {
+    "engine": lambda robot: bench_engine(),
+    "loop": lambda robot: bench_loop(robot),
+    "trial": lambda robot: bench_trial(robot),
+    "recipe": lambda robot: bench_recipe(robot),
+}
+
+
+def machine() -> dict:
+    return {
+        "python": platform.python_version(),
+        "platform": platform.platform(),
+        "processor": platform.processor() or platform.machine(),
+        "cpus": os.cpu_count(),
+    }
+
+
+def run_bench(sections: list[str] | None = None, robot: str = "wolfgang") -> dict:
+    """Run the named sections (all by default) and return their figures with the machine."""
+    chosen = sections or list(SECTIONS)
+    unknown = [name for name in chosen if name not in SECTIONS]
+    if unknown:
+        raise QwalkError(f"unknown bench section {unknown[0]!r}; choose from {', '.join(SECTIONS)}")
+    report: dict = {"machine": machine()}
+    for name in chosen:
+        report[name] = SECTIONS[name](robot)
+    return report

@@ -76,8 +76,9 @@ class ProtocolConfig:
     """|roll| or |pitch| above this is a fall [rad]."""
     max_steps_per_direction: int = 100
     """Upper bound on the ladder length (the reference's 100 iterations)."""
-    ik_error_limit: float = 0.02
-    """An IK position error above this counts as a fall: the walk asked for the unreachable [m]."""
+    ik_error_limit: float = 0.05
+    """An IK position error above this counts as a fall [m]. Smaller errors are the legs' reach
+    clipping a target (as bio_ik's best effort did in the reference); the robot walks on."""
     air_cycles: int = 2
     """Full walk cycles in the air without gravity before a reset (one walking, one stopping)."""
     control_hz: float = 125.0
