@@ -73,8 +73,8 @@ def test_unknown_robot_lists_the_available_ones() -> None:
     )
 
 
-def test_urdf_path_is_not_supported_yet(tmp_path: Path) -> None:
-    with pytest.raises(RobotError, match="URDF robots are not supported yet"):
+def test_urdf_path_goes_to_the_urdf_import(tmp_path: Path) -> None:
+    with pytest.raises(RobotError, match="no such URDF file"):
         load_robot(tmp_path / "robot.urdf")
 
 

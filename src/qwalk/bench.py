@@ -171,7 +171,7 @@ def bench_recipe(robot: str = "wolfgang", trials: int = 50, jobs: int = 2, seed:
             seed=seed,
         )
         start = time.perf_counter()
-        final = optimize(config)
+        final = optimize(config).progress
         wall = time.perf_counter() - start
         sim = _study_sim_seconds(config)
     return {

@@ -14,6 +14,7 @@ from pathlib import Path
 
 from qwalk.errors import QwalkError
 
+EXIT_RUN_FAILED = 1
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
 
@@ -147,8 +148,9 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
 
 
 def _cmd_optimize(args: argparse.Namespace) -> int:
-    from qwalk.optimize import StudyConfig, optimize
+    from qwalk.optimize import StudyConfig, create_study, optimize
     from qwalk.report import ProgressDisplay
+    from qwalk.robots import load_robot
 
     config = StudyConfig(
         robot=args.robot,
@@ -163,9 +165,14 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
         recipe_independent=args.recipe_independent,
         heartbeat_interval=args.heartbeat_interval,
         grace_period=args.grace_period,
+        enqueue=tuple(_enqueued(args.robot, path) for path in args.enqueue),
     )
+    # Bad robots and storages are reported before the progress bar starts.
+    load_robot(config.robot)
+    create_study(config)
     with ProgressDisplay(config) as display:
-        final = optimize(config, on_progress=display.update)
+        outcome = optimize(config, on_progress=display.update)
+    final = outcome.progress
     summary = {
         "study": config.name,
         "storage": config.storage_url,
@@ -182,7 +189,23 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
             f"{final.failed} failed, best f = {final.best_scalarized:.3f}, "
             f"Pareto front {final.pareto_size}"
         )
+    if outcome.lost_workers:
+        print(
+            f"qwalk: {outcome.lost_workers} worker(s) ended abnormally; their trials are failed",
+            file=sys.stderr,
+        )
+        return EXIT_RUN_FAILED
     return 0
+
+
+def _enqueued(robot_name: str, path: str):  # type: ignore[no-untyped-def]
+    """A parameter set to try first: a YAML file, or ``default`` for the robot's defaults."""
+    from qwalk.params import WalkParams
+    from qwalk.robots import load_robot
+
+    if path == "default":
+        return load_robot(robot_name).default_params
+    return WalkParams.from_yaml(path)
 
 
 # --- export -----------------------------------------------------------------------------------
@@ -280,6 +303,13 @@ def _build_parser() -> argparse.ArgumentParser:
     opt.add_argument("--study", help="study name (default ROBOT-SAMPLER)")
     opt.add_argument("--seed", type=int, default=0)
     opt.add_argument("--protocol", choices=("paper", "fast"), default="fast")
+    opt.add_argument(
+        "--enqueue",
+        action="append",
+        default=[],
+        metavar="YAML",
+        help="a parameter file to try first, or 'default' for the robot's defaults (repeatable)",
+    )
     opt.add_argument("--recipe-multivariate", type=int, default=1000)
     opt.add_argument("--recipe-independent", type=int, default=500)
     opt.add_argument("--heartbeat-interval", type=float, default=10.0, help=argparse.SUPPRESS)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from typing import TYPE_CHECKING
 
@@ -10,6 +11,7 @@ import numpy as np
 from qwalk.engine import WalkEngine, WalkOutput
 from qwalk.errors import ParameterError
 from qwalk.ik import IKMethod, IKResult, LegIK
+from qwalk.stabilizer import Stabilizer, StabilizerConfig
 
 if TYPE_CHECKING:
     from collections.abc import Mapping
@@ -32,7 +34,10 @@ class WalkController:
     solves the :class:`~qwalk.ik.LegIK` for the sole poses in the trunk frame
     (``WalkOutput.trunk_to_soles()``) and returns one position target per actuator, in
     ``robot.actuator_joints`` order: the IK solution for the leg joints, ``robot.arm_pose`` for the
-    others. The walk is open loop: only the command is read from the observation.
+    others. Without a stabilizer the walk is open loop: only the command is read from the
+    observation. With ``stabilizer`` (a :class:`~qwalk.stabilizer.StabilizerConfig`), a
+    :class:`~qwalk.stabilizer.Stabilizer` corrects the engine's trunk pose from the IMU and drives
+    phase reset, phase rest and the stability stop between the engine and the IK.
 
     Example::
 
@@ -51,13 +56,18 @@ class WalkController:
             least squares on MuJoCo's site Jacobians, about 5x cheaper than a QP, so that the
             controller costs less than the physics) or ``"mink"`` (a QP per iteration, the general
             path with limits as constraints; both agree on reachable targets).
+        stabilizer: The closed-loop stabilization (fused-angle PID, phase reset and rest,
+            stability stop); ``None`` (the default, as in the paper's optimization) walks open
+            loop.
 
     Attributes:
         stop: While true, the engine finishes its step and stands (the engine's ``stop`` flag).
             A zero command without ``stop`` steps in place.
-        last_output: The engine's :class:`~qwalk.engine.WalkOutput` of the last tick (or None).
+        last_output: The engine's :class:`~qwalk.engine.WalkOutput` of the last tick (or None),
+            before the stabilizer's correction.
+        stabilizer: The :class:`~qwalk.stabilizer.Stabilizer`, or None.
         last_ik: The :class:`~qwalk.ik.IKResult` of the last tick (or None).
-        engine_us: Wall time of the engine in the last tick [µs].
+        engine_us: Wall time of the engine (and the stabilizer) in the last tick [µs].
         ik_us: Wall time of the IK in the last tick [µs].
     """
 
@@ -68,6 +78,7 @@ class WalkController:
         *,
         control_dt: float = DEFAULT_CONTROL_DT,
         ik_method: IKMethod = "newton",
+        stabilizer: StabilizerConfig | None = None,
     ) -> None:
         if control_dt <= 0:
             raise ParameterError(f"control_dt must be positive, got {control_dt}")
@@ -75,6 +86,8 @@ class WalkController:
         self.control_dt = control_dt
         self.engine = WalkEngine(robot.default_params if params is None else params)
         self.ik = LegIK(robot, method=ik_method)
+        self.stabilizer = None if stabilizer is None else Stabilizer(stabilizer, robot)
+        self._last_action: np.ndarray | None = None
         actuators = robot.actuator_joints
         legs = robot.leg_joints["left"] + robot.leg_joints["right"]
         self._leg_index = np.array([actuators.index(name) for name in legs])
@@ -100,6 +113,9 @@ class WalkController:
         """Back to a standing start: engine idle, IK seeded with bent knees, ``stop`` cleared."""
         self.engine.reset()
         self.ik.reset()
+        if self.stabilizer is not None:
+            self.stabilizer.reset()
+        self._last_action = None
         self.stop = False
         self.last_output = None
         self.last_ik = None
@@ -109,8 +125,13 @@ class WalkController:
         vx, vy, wz = (float(c) for c in observation["command"])
         start = time.perf_counter()
         output = self.engine.update(self.control_dt, (vx, vy, wz), stop=self.stop)
-        # A stabilizer composes here: it corrects `output` from the observation before the IK.
-        trunk_to_left_sole, trunk_to_right_sole = output.trunk_to_soles()
+        target = output
+        if self.stabilizer is not None:
+            support_to_trunk = self.stabilizer.update(
+                self.engine, output, observation, self.control_dt, self._last_action
+            )
+            target = dataclasses.replace(output, support_to_trunk=support_to_trunk)
+        trunk_to_left_sole, trunk_to_right_sole = target.trunk_to_soles()
         engine_done = time.perf_counter()
         result = self.ik.solve(trunk_to_left_sole, trunk_to_right_sole)
         ik_done = time.perf_counter()
@@ -119,4 +140,6 @@ class WalkController:
         self.last_output, self.last_ik = output, result
         action = self._hold.copy()
         action[self._leg_index] = result.q
+        if self.stabilizer is not None:
+            self._last_action = action.copy()
         return action

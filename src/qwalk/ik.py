@@ -16,6 +16,24 @@ Two solvers share that model, the tolerances and the cost:
   followed by clipping to the joint limits. About an order of magnitude cheaper per iteration.
 
 Both warm-start from the previous solution and stop as soon as both soles are within tolerance.
+
+Coupled joints. Every active joint equality (``mjEQ_JOINT``) of the robot's model between two leg
+joints, ``q_1 - q_1,ref = a_0 + a_1 (q_2 - q_2,ref)`` with a linear polynomial, is honoured: the
+NAO's one HipYawPitch motor is such a pair, ``RHipYawPitch = LHipYawPitch``. The coupled pair is
+one variable, the independent joint (`JointCoupling`); the dependent joint follows it exactly.
+The Newton path solves in these reduced coordinates ``z`` with ``q = q_off + T z``: its Jacobian is
+``J T`` (the dependent joint's column added, times ``a_1``, to the independent joint's column),
+its posture and damping terms are those of the full problem restricted to ``q = q_off + T z``
+(metric ``TᵀT``), and the independent joint is clipped to the intersection of both joints'
+ranges. The mink path passes the equality to the QP as a hard constraint
+(`mink.EqualityConstraintTask` in ``constraints``). Both paths therefore solve the same problem.
+
+With a coupling the two soles' 12 pose targets are met by fewer joints (11 on the NAO), so a pair
+of targets is in general reachable only up to a residual: the least-squares solution (both soles
+weighted equally unless `LegIK.solve` is told the support sole) leaves it mostly in the soles'
+yaw, and `IKResult` reports it. As such targets are not met exactly, a coupled solve also stops
+once a step moves no joint by more than ``step_tolerance``. A robot without such an equality is
+solved exactly as before (the same code path).
 """
 
 from __future__ import annotations
@@ -33,11 +51,14 @@ from qwalk.errors import ParameterError, RobotError
 if TYPE_CHECKING:
     from qwalk.robots import Robot
 
-__all__ = ["IKMethod", "IKResult", "LegIK"]
+__all__ = ["IKMethod", "IKResult", "JointCoupling", "LegIK"]
 
 IKMethod = Literal["mink", "newton"]
+Side = Literal["left", "right"]
 METHODS: tuple[str, ...] = ("mink", "newton")
 SIDES: tuple[str, str] = ("left", "right")
+COUPLING_TOLERANCE = 1e-9
+"""[rad] or [m]: how closely the `ik_seed` must satisfy the joint couplings."""
 TRUNK_POSE_TOLERANCE = 1e-9
 """[m] and [rad]: how close the fixed-base world frame must come to the trunk frame."""
 QP_SOLVER = "daqp"
@@ -69,6 +90,95 @@ class IKResult:
             raise ParameterError(f"IKResult.q must be one-dimensional, got shape {self.q.shape}")
         if self.position_error < 0.0 or self.rotation_error < 0.0 or self.iterations < 0:
             raise ParameterError("IKResult errors and iterations must be non-negative")
+
+
+@dataclass(frozen=True, kw_only=True)
+class JointCoupling:
+    """A leg joint that follows another: ``q[dependent] = offset + ratio · q[independent]``.
+
+    Read from a linear ``mjEQ_JOINT`` equality of the robot's model (``joint1`` is the dependent
+    joint, ``joint2`` the independent one); chains of equalities are resolved to the joint at
+    their root, so `independent` never is itself dependent.
+
+    Attributes:
+        dependent: the joint whose angle is set from the other one.
+        independent: the joint that is a variable of the IK.
+        ratio: ``dq_dependent / dq_independent`` [unitless].
+        offset: [rad] (or [m]) the dependent angle at independent angle 0.
+        equality: the name (or ``"equality <id>"``) of the model's equality constraint.
+    """
+
+    dependent: str
+    independent: str
+    ratio: float
+    offset: float
+    equality: str
+
+    def __post_init__(self) -> None:
+        if self.dependent == self.independent:
+            raise ParameterError(f"joint {self.dependent!r} cannot be coupled to itself")
+        if not (math.isfinite(self.ratio) and math.isfinite(self.offset)):
+            raise ParameterError("JointCoupling ratio and offset must be finite")
+
+
+def _is_leg_coupling(equality: mujoco.MjsEquality, leg_joints: set[str]) -> bool:
+    """Whether a spec equality is an active joint equality between two leg joints."""
+    return (
+        equality.type == mujoco.mjtEq.mjEQ_JOINT
+        and bool(equality.active)
+        and equality.name1 in leg_joints
+        and equality.name2 in leg_joints
+    )
+
+
+def _joint_couplings(model: mujoco.MjModel, robot: Robot) -> tuple[JointCoupling, ...]:
+    """The couplings of the fixed-base model's joint equalities (all are between leg joints).
+
+    Raises:
+        RobotError: an equality's polynomial is not linear, a joint is made dependent by two
+            equalities, or the equalities form a loop.
+    """
+    direct: dict[int, tuple[int, float, float, str]] = {}
+    for eq in range(model.neq):
+        name = model.equality(eq).name or f"equality {eq}"
+        dependent, independent = int(model.eq_obj1id[eq]), int(model.eq_obj2id[eq])
+        polycoef = model.eq_data[eq, :5]
+        if np.any(polycoef[2:] != 0.0):
+            raise RobotError(
+                f"joint equality {name!r} of {robot.name} is not linear (polycoef "
+                f"{polycoef.tolist()}); LegIK supports q1 = a0 + a1 q2 only"
+            )
+        if dependent in direct:
+            raise RobotError(
+                f"leg joint {model.joint(dependent).name!r} of {robot.name} is made dependent "
+                f"by two joint equalities: {direct[dependent][3]!r} and {name!r}"
+            )
+        ref1 = model.qpos0[model.jnt_qposadr[dependent]]
+        ref2 = model.qpos0[model.jnt_qposadr[independent]]
+        ratio = float(polycoef[1])
+        direct[dependent] = (independent, ratio, float(ref1 + polycoef[0] - ratio * ref2), name)
+    couplings = []
+    for dependent, (independent, ratio, offset, name) in direct.items():
+        visited = {dependent}
+        while independent in direct:
+            if independent in visited:
+                raise RobotError(
+                    f"the joint equalities of {robot.name} form a loop through leg joint "
+                    f"{model.joint(independent).name!r}"
+                )
+            visited.add(independent)
+            root, root_ratio, root_offset, _ = direct[independent]
+            independent, ratio, offset = root, ratio * root_ratio, offset + ratio * root_offset
+        couplings.append(
+            JointCoupling(
+                dependent=model.joint(dependent).name,
+                independent=model.joint(independent).name,
+                ratio=ratio,
+                offset=offset,
+                equality=name,
+            )
+        )
+    return tuple(couplings)
 
 
 def _leg_chain_bodies(spec: mujoco.MjSpec, robot: Robot) -> tuple[set[str], dict[str, list[str]]]:
@@ -110,6 +220,8 @@ def _leg_chain_bodies(spec: mujoco.MjSpec, robot: Robot) -> tuple[set[str], dict
 def _fixed_base_model(robot: Robot) -> mujoco.MjModel:
     """The legs of `robot` on a fixed trunk: world frame = trunk frame, only leg joints.
 
+    Of the equality constraints only the active joint equalities between two leg joints remain.
+
     Raises:
         RobotError: a sole site or the trunk body is missing, a trunk-to-sole chain holds a joint
             that is not a leg joint of that side (or misses one), or a joint sits above the trunk.
@@ -123,12 +235,12 @@ def _fixed_base_model(robot: Robot) -> mujoco.MjModel:
                 f"{robot.sole_sites[side]!r} of {robot.name} are {sorted(chain_joints[side])}, "
                 f"but its {side} leg joints are {sorted(robot.leg_joints[side])}"
             )
+    leg_joint_names = {name for side in SIDES for name in robot.leg_joints[side]}
     for group in (
         spec.sensors,
         spec.actuators,
         spec.keys,
         spec.tendons,
-        spec.equalities,
         spec.pairs,
         spec.excludes,
         spec.cameras,
@@ -136,6 +248,9 @@ def _fixed_base_model(robot: Robot) -> mujoco.MjModel:
     ):
         for element in list(group):
             spec.delete(element)
+    for equality in list(spec.equalities):
+        if not _is_leg_coupling(equality, leg_joint_names):
+            spec.delete(equality)
     off_chain = [
         child
         for body in [spec.worldbody, *(spec.body(name) for name in keep)]
@@ -144,7 +259,6 @@ def _fixed_base_model(robot: Robot) -> mujoco.MjModel:
     ]
     for body in off_chain:
         spec.delete(body)
-    leg_joint_names = {name for side in SIDES for name in robot.leg_joints[side]}
     for joint in list(spec.joints):
         if joint.type == mujoco.mjtJoint.mjJNT_FREE:
             spec.delete(joint)

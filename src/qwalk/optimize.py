@@ -13,6 +13,7 @@ import multiprocessing
 import os
 import socket
 import time
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -69,6 +70,8 @@ class StudyConfig:
     recipe_independent: int = RECIPE_INDEPENDENT_TRIALS
     heartbeat_interval: float = HEARTBEAT_INTERVAL
     grace_period: float = GRACE_PERIOD
+    enqueue: tuple[WalkParams, ...] = ()
+    """Known parameter sets to try first (the reference's --suggest), e.g. a hand-tuned walk."""
 
     def __post_init__(self) -> None:
         if self.sampler not in SAMPLERS:
@@ -344,13 +347,24 @@ def trial_scalarized(trial: FrozenTrial) -> float:
     return float(trial.values[0]) if trial.values else 0.0
 
 
+@dataclass(frozen=True, kw_only=True)
+class OptimizeResult:
+    progress: Progress
+    lost_workers: int
+    """Worker processes that ended abnormally (killed, crashed); their trials are failed."""
+
+
 def optimize(
     config: StudyConfig, *, on_progress: Callable[[Progress], None] | None = None
-) -> Progress:
+) -> OptimizeResult:
     """Run ``config.trials`` more trials on the study with ``config.jobs`` worker processes."""
-    load_robot(config.robot)  # fail fast on a bad robot before any worker starts
+    robot = load_robot(config.robot)  # fail fast on a bad robot before any worker starts
     study = create_study(config)
     fail_orphaned_trials(study)
+    for params in config.enqueue:
+        study.enqueue_trial(
+            {name: getattr(params, name) for name in robot.search_space}, skip_if_exists=True
+        )
     shares = [
         config.trials // config.jobs + (i < config.trials % config.jobs) for i in range(config.jobs)
     ]
@@ -374,7 +388,9 @@ def optimize(
     final = snapshot(study)
     if on_progress:
         on_progress(final)
-    return final
+    return OptimizeResult(
+        progress=final, lost_workers=sum(process.exitcode != 0 for process in workers)
+    )
 
 
 def best_trial(study: Study) -> FrozenTrial:
@@ -404,3 +420,5 @@ def load_existing_study(name: str, storage_url: str) -> Study:
 
 
 logging.getLogger("optuna").propagate = False
+# Heartbeats and metric names are stable in use; Optuna still labels them experimental.
+warnings.filterwarnings("ignore", category=optuna.exceptions.ExperimentalWarning)

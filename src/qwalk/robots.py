@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import importlib
 import importlib.resources
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -156,13 +156,16 @@ class ModelSource:
     """Where the MJCF of a robot comes from and what is changed in it before use.
 
     Attributes:
-        path: The MJCF file, resolved.
+        path: The MJCF file, resolved (for an imported robot: the file it was imported from).
+        builder: Makes the spec instead of reading ``path`` as MJCF (set by the URDF import,
+            :mod:`qwalk.urdf`); the generic steps run on its spec all the same.
         strip_visual_meshes: Delete the visual-only mesh geoms and the unused meshes.
         add_sites: Sites to add.
         joint_limits: Joint name -> (lo, hi) [rad] range to set.
     """
 
     path: Path
+    builder: Callable[[], mujoco.MjSpec] | None = None
     strip_visual_meshes: bool = False
     add_sites: tuple[SiteSpec, ...] = ()
     joint_limits: dict[str, tuple[float, float]] = field(default_factory=dict)
@@ -281,7 +284,9 @@ def load_robot(name_or_path: str | Path) -> Robot:
 
     Args:
         name_or_path: A name of :func:`list_robots`; or the path of an MJCF (``.xml``) file with a
-            ``robot.yaml`` beside it; or the path of a folder with a ``robot.yaml``.
+            ``robot.yaml`` beside it; or the path of a folder with a ``robot.yaml``; or the path
+            of a URDF (``.urdf``) file, imported by :func:`qwalk.urdf.load_urdf_robot` (legs,
+            soles, ranges and defaults found automatically; an optional override YAML beside it).
 
     Raises:
         RobotError: Unknown name (the message lists the built-in robots), unsupported file, bad
@@ -295,10 +300,9 @@ def load_robot(name_or_path: str | Path) -> Robot:
         return _load(folder / "robot.yaml", mjcf=None, builtin=True)
     path = Path(text).expanduser()
     if path.suffix.lower() == ".urdf":
-        raise RobotError(
-            f"{path}: URDF robots are not supported yet; give an MJCF (.xml) file with a "
-            "robot.yaml beside it"
-        )
+        from qwalk.urdf import load_urdf_robot  # imports this module: import on first use
+
+        return load_urdf_robot(path)
     if path.is_dir() and (path / "robot.yaml").is_file():
         return _load(path / "robot.yaml", mjcf=None, builtin=False)
     if path.suffix.lower() == ".xml":
@@ -310,7 +314,8 @@ def load_robot(name_or_path: str | Path) -> Robot:
         return _load(meta, mjcf=path.resolve(), builtin=False)
     raise RobotError(
         f"unknown robot {text!r}; the built-in robots are: {', '.join(available) or 'none'} "
-        "(or give the path of an MJCF .xml file with a robot.yaml beside it)"
+        "(or give the path of a URDF .urdf file, or of an MJCF .xml file with a robot.yaml "
+        "beside it)"
     )
 
 
@@ -372,7 +377,18 @@ def _load(meta_path: Path, *, mjcf: Path | None, builtin: bool) -> Robot:
         search_space=_search_space(meta["search_space"], meta_path),
         model_source=source,
     )
-    model = _compile(robot.make_spec(), name)
+    return finalize_robot(robot)
+
+
+def finalize_robot(robot: Robot) -> Robot:
+    """Compile `robot`, check its names against the model and fill in ``actuator_joints``.
+
+    The last step of every loader (``robot.yaml`` here, URDF in :mod:`qwalk.urdf`).
+
+    Raises:
+        RobotError: MuJoCo cannot compile the model, or names of the metadata are missing.
+    """
+    model = _compile(robot.make_spec(), robot.name)
     _validate(robot, model)
     actuator_joints = tuple(model.joint(model.actuator_trnid[i, 0]).name for i in range(model.nu))
     return replace(robot, actuator_joints=actuator_joints)
@@ -475,6 +491,19 @@ def _search_space(value: Any, meta_path: Path) -> dict[str, tuple[float, float]]
     missing = [key for key in ROBOT_SEARCH_KEYS if key not in own]
     if missing:
         raise RobotError(f"{meta_path}: search_space lacks the robot-specific ranges {missing}")
+    return merge_search_space(own, meta_path)
+
+
+def merge_search_space(
+    own: Mapping[str, tuple[float, float]], where: Path
+) -> dict[str, tuple[float, float]]:
+    """:data:`COMMON_SEARCH_SPACE` updated with a robot's ranges, each clipped to its bounds.
+
+    Raises:
+        RobotError: an unknown parameter name or a range outside the parameter's bounds (the
+            message starts with ``where``).
+    """
+    meta_path = where
     bounds = WalkParams.bounds()
     unknown = sorted(set(own) - set(bounds))
     if unknown:
@@ -555,10 +584,13 @@ def _compile(spec: mujoco.MjSpec, name: str) -> mujoco.MjModel:
 
 
 def _build_spec(source: ModelSource, layout: _SensorLayout) -> mujoco.MjSpec:
-    try:
-        spec = mujoco.MjSpec.from_file(str(source.path))
-    except ValueError as error:
-        raise RobotError(f"{source.path}: MuJoCo cannot read the MJCF: {error}") from None
+    if source.builder is not None:
+        spec = source.builder()
+    else:
+        try:
+            spec = mujoco.MjSpec.from_file(str(source.path))
+        except ValueError as error:
+            raise RobotError(f"{source.path}: MuJoCo cannot read the MJCF: {error}") from None
     if source.strip_visual_meshes:
         _strip_visual_meshes(spec)
     for site in source.add_sites:

@@ -131,6 +131,10 @@ class QuinticWalkEnv(gym.Env):
     | ``tracking_sigma``          | float             | 0.25       | ``sigma`` [(m/s)²]        |
     | ``reset_noise_scale``       | float             | 0.002      | joint noise at reset [rad]|
     | ``width``, ``height``       | int               | 320, 240   | frame size [px]           |
+    | ``model``                   | MjModel or None   | None       | the robot on other ground |
+
+    ``model`` replaces ``robot.make_model()``: the robot's own spec with other terrain (a height
+    field, a raised patch), compiled; it must hold the robot's bodies, joints, sites and sensors.
 
     ``reset(seed=..., options={"command": (vx, vy, wz), "params": WalkParams})``: both keys are
     optional; ``params`` sets the standing pose of this and later resets.
@@ -160,6 +164,7 @@ class QuinticWalkEnv(gym.Env):
         reset_noise_scale: float = 0.002,
         width: int = 320,
         height: int = 240,
+        model: mujoco.MjModel | None = None,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise QwalkError(
@@ -172,7 +177,7 @@ class QuinticWalkEnv(gym.Env):
             raise QwalkError(f"reset_noise_scale must be >= 0, got {reset_noise_scale}")
         self.robot = robot if isinstance(robot, Robot) else load_robot(robot)
         self.render_mode = render_mode
-        self.model = self.robot.make_model()
+        self.model = self.robot.make_model() if model is None else model
         self.data = mujoco.MjData(self.model)
         self.n_substeps = round(1.0 / (control_hz * self.model.opt.timestep))
         if self.n_substeps < 1:

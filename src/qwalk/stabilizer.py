@@ -1,0 +1,831 @@
+"""Closed-loop stabilization of the walk: fused-angle PID, phase reset and rest, stability stop.
+
+The open-loop engine (:mod:`qwalk.engine`) knows nothing of the robot's state. The
+:class:`Stabilizer` closes the loop once per control tick, between the engine and the IK (reference
+§4, ``walk_stabilizer.cpp`` and ``walk_node.cpp`` of the Bit-Bots):
+
+- **PID on fused angles.** Two PID controllers, pitch and roll, act on the error
+  ``e = goal − measured`` between the fused angles (Allgeuer & Behnke) of the engine's trunk goal
+  (``support_to_trunk``) and of the IMU. Mode ``"orientation"`` (the paper-era code) adds the
+  outputs to the goal's fused pitch and roll; mode ``"translation"`` (the later reference) shifts
+  the trunk in the support frame by ``(x, y) = (u_pitch, −u_roll)`` [m].
+- **Phase reset.** The step ends early (:meth:`qwalk.engine.WalkEngine.end_step`) when the flying
+  foot makes ground contact past a minimum phase. Contact is read from the foot-pressure sum of the
+  flying foot, the summed joint effort of the flying leg, or the filtered lateral IMU acceleration;
+  each source has its own switch, threshold and minimum phase.
+- **Phase rest.** On whenever a reset source is: a step then does not end by time but waits for
+  contact (:meth:`qwalk.engine.WalkEngine.set_phase_rest`), at most ``max_rest`` seconds.
+- **Stability stop.** Too much roll, pitch or angular velocity requests a pause
+  (:meth:`qwalk.engine.WalkEngine.request_pause`): the walk stands in double support at the end
+  of the step for ``pause_duration`` and then walks on. qwalk's PAUSED holds the pose (the
+  reference replays the start of the previous half step, see reference §1).
+
+Differences from the reference, all deliberate:
+
+- Translation mode moves the trunk by ``y = −u_roll`` (the reference: ``+u_roll``), so that
+  positive gains act the same way on both axes: the trunk moves against the side the robot
+  tips to (positive fused roll tips the robot to −y, positive fused pitch to +x). The
+  reference's roll gains are 0, where the sign does not matter.
+- The stability stop compares the pitch with the engine's current trunk goal pitch (the reference
+  recomputes it from the step parameters: the same value up to the knot interpolation).
+- Phase reset does not fire in START_MOVEMENT and STOP_MOVEMENT (both feet are on the ground
+  there, so any contact signal fires at once).
+- Phase rest ends after ``max_rest`` seconds even without contact, so that a foot that never
+  finds the ground cannot freeze the walk (the reference waits forever).
+- The hooks act on the next tick: the method sees the output of this tick's engine update.
+
+The configuration is :class:`StabilizerConfig`; its defaults were tuned on Wolfgang in simulation
+(``qwalk.push.tune_pid`` and the push benchmark); every default states its reason.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import numbers
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Literal, NamedTuple
+
+import numpy as np
+import yaml
+
+from qwalk.engine import WalkState
+from qwalk.errors import ParameterError
+
+if TYPE_CHECKING:
+    from collections.abc import Mapping
+
+    from qwalk.engine import WalkEngine, WalkOutput
+    from qwalk.robots import Robot
+
+__all__ = [
+    "PID",
+    "FusedAngles",
+    "ImuResetSource",
+    "PIDConfig",
+    "PIDGains",
+    "PhaseResetConfig",
+    "ResetSource",
+    "StabilityStopConfig",
+    "Stabilizer",
+    "StabilizerConfig",
+    "fused_from_matrix",
+    "fused_from_quat",
+    "quat_from_fused",
+]
+
+PIDMode = Literal["orientation", "translation"]
+PID_MODES: tuple[str, ...] = ("orientation", "translation")
+_FLYING_STATES = (WalkState.START_STEP, WalkState.WALKING, WalkState.KICK, WalkState.STOP_STEP)
+"""States with a flying foot, in which a phase reset may end the step."""
+_LEGS_PER_FOOT = 4
+"""Pressure cells per foot in ``observation["foot_pressure"]`` (left foot first)."""
+
+
+# --- fused angles ------------------------------------------------------------------------------
+
+
+class FusedAngles(NamedTuple):
+    """Fused angles of a rotation (Allgeuer & Behnke, "Fused Angles: A Representation of Body
+    Orientation for Balance", IROS 2015).
+
+    Attributes:
+        yaw: fused yaw ψ [rad] in (−π, π], the heading of the tilt-free part.
+        pitch: fused pitch θ [rad] in [−π/2, π/2]; positive tips the body's z axis towards +x.
+        roll: fused roll φ [rad] in [−π/2, π/2]; positive tips the body's z axis towards −y.
+        hemi: +1 if the body's z axis points up (tilt ≤ π/2), else −1.
+    """
+
+    yaw: float
+    pitch: float
+    roll: float
+    hemi: int
+
+
+def _asin(value: float) -> float:
+    return math.asin(max(-1.0, min(1.0, value)))
+
+
+def fused_from_quat(quat: np.ndarray | tuple[float, ...]) -> FusedAngles:
+    """Fused angles of the unit quaternion ``quat = (w, x, y, z)`` (MuJoCo order, body to world).
+
+    ``θ = asin(2(wy − xz))``, ``φ = asin(2(wx + yz))``, ``ψ = 2·atan2(z, w)`` wrapped to
+    (−π, π], ``hemi = sign(w² + z² − ½)`` (the sign of the world-z component of the body z axis).
+    """
+    w, x, y, z = (float(c) for c in quat)
+    norm = math.sqrt(w * w + x * x + y * y + z * z)
+    if norm == 0.0:
+        raise ParameterError("fused angles of a zero quaternion")
+    w, x, y, z = w / norm, x / norm, y / norm, z / norm
+    yaw = math.remainder(2.0 * math.atan2(z, w), 2.0 * math.pi)
+    hemi = 1 if w * w + z * z >= 0.5 else -1
+    return FusedAngles(yaw, _asin(2.0 * (w * y - x * z)), _asin(2.0 * (w * x + y * z)), hemi)
+
+
+def fused_from_matrix(rotation: np.ndarray) -> FusedAngles:
+    """Fused angles of a (3, 3) rotation matrix (body to world): ``θ = asin(−R₂₀)``,
+    ``φ = asin(R₂₁)``, yaw and hemisphere via the quaternion."""
+    return fused_from_quat(_quat_from_matrix(np.asarray(rotation, dtype=float)))
+
+
+def quat_from_fused(angles: FusedAngles | tuple[float, float, float, int]) -> np.ndarray:
+    """(4,) unit quaternion (w, x, y, z) of fused angles ``(yaw, pitch, roll, hemi)``.
+
+    The rotation is the yaw ψ about world z after a tilt by α about the horizontal axis
+    ``(cos γ, sin γ, 0)`` with ``sin α = √(sin²θ + sin²φ)`` (α > π/2 when ``hemi < 0``) and
+    ``γ = atan2(sin θ, sin φ)``. Pitch and roll whose sines square to more than 1 are scaled down
+    onto the boundary of the valid region.
+    """
+    yaw, pitch, roll, hemi = angles
+    s_pitch, s_roll = math.sin(pitch), math.sin(roll)
+    crit = s_pitch * s_pitch + s_roll * s_roll
+    if crit > 1.0:
+        scale = 1.0 / math.sqrt(crit)
+        s_pitch, s_roll, crit = s_pitch * scale, s_roll * scale, 1.0
+    alpha = math.asin(math.sqrt(crit))
+    if hemi < 0:
+        alpha = math.pi - alpha
+    gamma = math.atan2(s_pitch, s_roll)
+    ch, sh = math.cos(0.5 * alpha), math.sin(0.5 * alpha)
+    cy, sy = math.cos(0.5 * yaw), math.sin(0.5 * yaw)
+    cg, sg = math.cos(gamma), math.sin(gamma)
+    # q_yaw ⊗ q_tilt with q_yaw = (cy, 0, 0, sy), q_tilt = (ch, cg·sh, sg·sh, 0).
+    return np.array((cy * ch, sh * (cy * cg - sy * sg), sh * (cy * sg + sy * cg), sy * ch))
+
+
+def _quat_from_matrix(r: np.ndarray) -> np.ndarray:
+    """(4,) unit quaternion (w, x, y, z) of a (3, 3) rotation matrix (Shepperd's method)."""
+    trace = r[0, 0] + r[1, 1] + r[2, 2]
+    if trace > 0.0:
+        s = 2.0 * math.sqrt(1.0 + trace)
+        q = (0.25 * s, (r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s)
+    elif r[0, 0] > r[1, 1] and r[0, 0] > r[2, 2]:
+        s = 2.0 * math.sqrt(1.0 + r[0, 0] - r[1, 1] - r[2, 2])
+        q = ((r[2, 1] - r[1, 2]) / s, 0.25 * s, (r[0, 1] + r[1, 0]) / s, (r[0, 2] + r[2, 0]) / s)
+    elif r[1, 1] > r[2, 2]:
+        s = 2.0 * math.sqrt(1.0 + r[1, 1] - r[0, 0] - r[2, 2])
+        q = ((r[0, 2] - r[2, 0]) / s, (r[0, 1] + r[1, 0]) / s, 0.25 * s, (r[1, 2] + r[2, 1]) / s)
+    else:
+        s = 2.0 * math.sqrt(1.0 + r[2, 2] - r[0, 0] - r[1, 1])
+        q = ((r[1, 0] - r[0, 1]) / s, (r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, 0.25 * s)
+    quat = np.array(q)
+    return quat / np.linalg.norm(quat)
+
+
+def _matrix_from_quat(quat: np.ndarray) -> np.ndarray:
+    """(3, 3) rotation matrix of a unit quaternion (w, x, y, z)."""
+    w, x, y, z = quat
+    return np.array(
+        (
+            (1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)),
+            (2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)),
+            (2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)),
+        )
+    )
+
+
+# --- configuration -----------------------------------------------------------------------------
+
+
+class _FieldError(ParameterError):
+    """A field of a stabilizer config is invalid; ``key`` is its (dotted) name."""
+
+    def __init__(self, key: str, reason: str) -> None:
+        super().__init__(f"stabilizer config '{key}': {reason}")
+        self.key, self.reason = key, reason
+
+
+def _number(obj: object, name: str, *, lo: float = -math.inf, hi: float = math.inf) -> None:
+    """Check (and coerce to float) the numeric field ``name`` of the dataclass ``obj``."""
+    value = getattr(obj, name)
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise _FieldError(name, f"must be a number, got {type(value).__name__} {value!r}")
+    value = float(value)
+    if not lo <= value <= hi:  # also catches NaN
+        raise _FieldError(name, f"= {value:g} is outside [{lo:g}, {hi:g}]")
+    object.__setattr__(obj, name, value)
+
+
+def _flag(obj: object, name: str) -> None:
+    value = getattr(obj, name)
+    if not isinstance(value, bool):
+        raise _FieldError(name, f"must be true or false, got {type(value).__name__} {value!r}")
+
+
+def _nested(obj: object, name: str, cls: type) -> None:
+    value = getattr(obj, name)
+    if not isinstance(value, cls):
+        raise _FieldError(name, f"must be a {cls.__name__}, got {type(value).__name__}")
+
+
+@dataclass(frozen=True, kw_only=True)
+class PIDGains:
+    """Gains of one PID controller (``control_toolbox::Pid`` semantics).
+
+    ``u = p·e + clamp(I, ±i_clamp) + d·ė``, ``I = ∫ i·e dt``, then ``u`` is clamped to the
+    controller's output limit. Units: ``u`` is rad (orientation mode) or m (translation mode),
+    ``e`` is rad.
+
+    Attributes:
+        p: proportional gain [u/rad].
+        i: integral gain [u/(rad·s)].
+        d: derivative gain [u·s/rad].
+        i_clamp: bound of the integral term [u] (0: no integral action).
+        antiwindup: clamp the integral state itself to ``±i_clamp`` and stop integrating while
+            the output saturates; without it the state keeps integrating and only its
+            contribution is clamped, so it takes as long to unwind as it took to wind up.
+    """
+
+    p: float = 0.0
+    i: float = 0.0
+    d: float = 0.0
+    i_clamp: float = 0.0
+    antiwindup: bool = True
+
+    def __post_init__(self) -> None:
+        for name in ("p", "i", "d"):
+            _number(self, name)
+        _number(self, "i_clamp", lo=0.0)
+        _flag(self, "antiwindup")
+
+
+@dataclass(frozen=True, kw_only=True)
+class PIDConfig:
+    """The two fused-angle PID controllers.
+
+    Attributes:
+        active: apply the PID correction at all.
+        mode: ``"translation"`` (default; the current reference and the Bit-Bots maintainers'
+            choice, "works pretty well", and on Wolfgang in MuJoCo it survived larger pushes
+            than orientation mode) or ``"orientation"`` (the paper era).
+        pitch: gains of the pitch controller. Default P 0.1 m/rad, D 0.01 m·s/rad: tuned on
+            Wolfgang in simulation (``tune_pid``; the reference's P 0.0035 / D 0.004 are tuned
+            for the real robot's noisy IMU and move the trunk by a few millimetres only).
+        roll: gains of the roll controller; default as pitch (the reference's are 0).
+        output_limit: bound of each output [m in translation mode, rad in orientation mode];
+            default 0.04: a quarter of Wolfgang's foot width, the IK stays reachable.
+    """
+
+    active: bool = True
+    mode: str = "translation"
+    pitch: PIDGains = field(default_factory=lambda: PIDGains(p=0.1, d=0.01))
+    roll: PIDGains = field(default_factory=lambda: PIDGains(p=0.1, d=0.01))
+    output_limit: float = 0.04
+
+    def __post_init__(self) -> None:
+        _flag(self, "active")
+        if self.mode not in PID_MODES:
+            raise _FieldError("mode", f"must be one of {', '.join(PID_MODES)}, got {self.mode!r}")
+        _nested(self, "pitch", PIDGains)
+        _nested(self, "roll", PIDGains)
+        _number(self, "output_limit", lo=0.0)
+
+
+@dataclass(frozen=True, kw_only=True)
+class ResetSource:
+    """One contact signal of the phase reset.
+
+    Attributes:
+        active: use this source.
+        threshold: contact when the signal exceeds it (effort, pressure) or falls below it (IMU).
+        min_phase: the reset may fire only after this fraction of the half step [0, 1].
+    """
+
+    active: bool = False
+    threshold: float = 0.0
+    min_phase: float = 0.5
+
+    def __post_init__(self) -> None:
+        _flag(self, "active")
+        _number(self, "threshold", lo=0.0)
+        _number(self, "min_phase", lo=0.0, hi=1.0)
+
+
+@dataclass(frozen=True, kw_only=True)
+class ImuResetSource(ResetSource):
+    """The IMU source: contact when ``|EMA(acc_y)| < threshold`` [m/s²] (the lateral
+    acceleration of the trunk passes zero when the weight moves to the landing foot).
+
+    Attributes:
+        tau: time constant of the exponential moving average [s], ``α = 1 − exp(−dt/τ)``.
+    """
+
+    tau: float = 0.1
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        _number(self, "tau", lo=1e-6)
+
+
+@dataclass(frozen=True, kw_only=True)
+class PhaseResetConfig:
+    """Phase reset (early step end on contact) and phase rest (the step waits for contact).
+
+    Phase rest is on automatically whenever a source is (see :attr:`phase_rest`).
+
+    Attributes:
+        pressure: sum of the flying foot's four pressure cells [N]. Default on, 10 N (a sixth of
+            Wolfgang's weight; the lifted foot reads 0 N, a landing foot 40-70 N within one tick)
+            after 60 % of the half step (the foot lifts off at about 27 %; at the end of the
+            half step a foot on flat grass already reads over 40 N).
+        effort: sum of |actuator force| of the flying leg's joints [N·m], computed from the last
+            action and the observed joint positions and velocities. Default off at 30 N·m
+            (reference sim): in MuJoCo the swing-leg effort (7-23 N·m) shows no clear landing.
+        imu: filtered lateral acceleration [m/s²]. Default off, 1.4 m/s², τ 0.1 s, after 90 %
+            (reference sim): with the pressure cells there is no need for it.
+        max_rest: longest time a step may wait for contact under phase rest [s] (0: forever,
+            as the reference). Default 0.25 s, about a half step of Wolfgang.
+    """
+
+    pressure: ResetSource = field(
+        default_factory=lambda: ResetSource(active=True, threshold=10.0, min_phase=0.6)
+    )
+    effort: ResetSource = field(
+        default_factory=lambda: ResetSource(active=False, threshold=30.0, min_phase=0.6)
+    )
+    imu: ImuResetSource = field(
+        default_factory=lambda: ImuResetSource(active=False, threshold=1.4, min_phase=0.9, tau=0.1)
+    )
+    max_rest: float = 0.25
+
+    def __post_init__(self) -> None:
+        _nested(self, "pressure", ResetSource)
+        _nested(self, "effort", ResetSource)
+        _nested(self, "imu", ImuResetSource)
+        _number(self, "max_rest", lo=0.0)
+
+    @property
+    def phase_rest(self) -> bool:
+        """Phase rest is on whenever any reset source is (reference ``setPhaseRest``)."""
+        return self.pressure.active or self.effort.active or self.imu.active
+
+
+@dataclass(frozen=True, kw_only=True)
+class StabilityStopConfig:
+    """Pause the walk in double support when the trunk tips or turns too fast.
+
+    Attributes:
+        active: default on.
+        roll_limit: |roll| of the IMU (RPY) [rad]; default 0.4 (reference).
+        pitch_limit: |pitch − goal pitch| [rad]; default 0.19 (reference).
+        roll_rate_limit: |ω_x| of the gyro [rad/s]; default 5.7 (reference; a normal Wolfgang
+            walk reaches 1.2).
+        pitch_rate_limit: |ω_y| of the gyro [rad/s]; default 1.3 (reference; a normal walk
+            reaches 0.5).
+        pause_duration: how long the pause lasts [s]; set into the engine's ``WalkParams`` when
+            a pause is requested. Default 1.0: enough for the trunk to settle after a push
+            (about 0.5 s in simulation) without standing for the reference's 3 s.
+    """
+
+    active: bool = True
+    roll_limit: float = 0.4
+    pitch_limit: float = 0.19
+    roll_rate_limit: float = 5.7
+    pitch_rate_limit: float = 1.3
+    pause_duration: float = 1.0
+
+    def __post_init__(self) -> None:
+        _flag(self, "active")
+        for name in ("roll_limit", "pitch_limit", "roll_rate_limit", "pitch_rate_limit"):
+            _number(self, name, lo=0.0)
+        _number(self, "pause_duration", lo=0.0, hi=60.0)
+
+
+_SECTIONS: dict[type, dict[str, type]] = {}
+"""Per config class: the names of its nested config fields and their classes."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class StabilizerConfig:
+    """Everything the :class:`Stabilizer` does, each part with its own switch.
+
+    YAML (every key optional, missing keys keep their defaults)::
+
+        pid:
+          active: true
+          mode: translation          # or orientation
+          pitch: {p: 0.1, i: 0.0, d: 0.01, i_clamp: 0.0, antiwindup: true}
+          roll: {p: 0.1, i: 0.0, d: 0.01, i_clamp: 0.0, antiwindup: true}
+          output_limit: 0.04
+        phase_reset:
+          pressure: {active: true, threshold: 10.0, min_phase: 0.6}
+          effort: {active: false, threshold: 30.0, min_phase: 0.6}
+          imu: {active: false, threshold: 1.4, min_phase: 0.9, tau: 0.1}
+          max_rest: 0.25
+        stability_stop:
+          active: true
+          roll_limit: 0.4
+          pitch_limit: 0.19
+          roll_rate_limit: 5.7
+          pitch_rate_limit: 1.3
+          pause_duration: 1.0
+    """
+
+    pid: PIDConfig = field(default_factory=PIDConfig)
+    phase_reset: PhaseResetConfig = field(default_factory=PhaseResetConfig)
+    stability_stop: StabilityStopConfig = field(default_factory=StabilityStopConfig)
+
+    def __post_init__(self) -> None:
+        _nested(self, "pid", PIDConfig)
+        _nested(self, "phase_reset", PhaseResetConfig)
+        _nested(self, "stability_stop", StabilityStopConfig)
+
+    @property
+    def phase_rest(self) -> bool:
+        """Whether phase rest is on (any phase-reset source is)."""
+        return self.phase_reset.phase_rest
+
+    @classmethod
+    def off(cls) -> StabilizerConfig:
+        """Every part switched off (the stabilizer then changes nothing)."""
+        return cls.from_dict(
+            {
+                "pid": {"active": False},
+                "phase_reset": {
+                    "pressure": {"active": False},
+                    "effort": {"active": False},
+                    "imu": {"active": False},
+                },
+                "stability_stop": {"active": False},
+            }
+        )
+
+    @classmethod
+    def from_dict(cls, values: Mapping[str, Any]) -> StabilizerConfig:
+        """A config from a nested mapping; missing keys keep their defaults.
+
+        Raises:
+            ParameterError: an unknown key (the message names it and lists the valid ones), a
+                value of the wrong type or out of range (the message names the dotted key).
+        """
+        return _build(cls, values, "")
+
+    def to_dict(self) -> dict[str, Any]:
+        """The config as a nested mapping (what :meth:`to_yaml` writes)."""
+        return dataclasses.asdict(self)
+
+    def replace(self, changes: Mapping[str, Any]) -> StabilizerConfig:
+        """A copy with dotted keys changed, e.g. ``{"pid.pitch.p": 0.2, "pid.active": False}``.
+
+        Raises:
+            ParameterError: as :meth:`from_dict`.
+        """
+        values = self.to_dict()
+        for dotted, value in changes.items():
+            node = values
+            *parents, leaf = dotted.split(".")
+            for depth, part in enumerate(parents):
+                child = node.get(part) if isinstance(node, dict) else None
+                if not isinstance(child, dict):
+                    raise ParameterError(
+                        f"stabilizer config '{'.'.join(parents[: depth + 1])}' is not a section"
+                    )
+                node = child
+            if leaf not in node:
+                valid = ", ".join(node)
+                raise ParameterError(f"unknown stabilizer config key '{dotted}' (valid: {valid})")
+            node[leaf] = value
+        return StabilizerConfig.from_dict(values)
+
+    @classmethod
+    def from_yaml(cls, path: str | Path) -> StabilizerConfig:
+        """A config from a YAML file (an empty file gives the defaults).
+
+        Raises:
+            ParameterError: the file is missing or not valid YAML (the message names the file),
+                or a key or value is invalid (see :meth:`from_dict`).
+        """
+        path = Path(path)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except FileNotFoundError:
+            raise ParameterError(f"stabilizer config file not found: {path}") from None
+        except OSError as error:
+            raise ParameterError(f"cannot read stabilizer config file {path}: {error}") from None
+        try:
+            values = yaml.safe_load(text)
+        except yaml.YAMLError as error:
+            first_line = str(error).splitlines()[0]
+            raise ParameterError(f"{path} is not valid YAML: {first_line}") from None
+        if values is None:
+            values = {}
+        try:
+            return cls.from_dict(values)
+        except ParameterError as error:
+            raise ParameterError(f"{path}: {error}") from None
+
+    def to_yaml(self, path: str | Path) -> Path:
+        """Write the whole config as nested YAML; returns the path."""
+        path = Path(path)
+        path.write_text(yaml.safe_dump(self.to_dict(), sort_keys=False), encoding="utf-8")
+        return path
+
+
+_SECTIONS.update(
+    {
+        StabilizerConfig: {
+            "pid": PIDConfig,
+            "phase_reset": PhaseResetConfig,
+            "stability_stop": StabilityStopConfig,
+        },
+        PIDConfig: {"pitch": PIDGains, "roll": PIDGains},
+        PhaseResetConfig: {
+            "pressure": ResetSource,
+            "effort": ResetSource,
+            "imu": ImuResetSource,
+        },
+    }
+)
+
+
+def _build(cls: type, values: object, prefix: str) -> Any:
+    """Construct the config class ``cls`` from a mapping, naming bad keys by their dotted path."""
+    where = prefix.rstrip(".") or "the top level"
+    if not isinstance(values, dict):
+        raise ParameterError(
+            f"stabilizer config {where!r} must be a mapping, got {type(values).__name__}"
+            if prefix
+            else f"stabilizer config must be a mapping, got {type(values).__name__}"
+        )
+    names = [f.name for f in dataclasses.fields(cls)]
+    for key in values:
+        if key not in names:
+            raise ParameterError(
+                f"unknown stabilizer config key '{prefix}{key}' (valid: {', '.join(names)})"
+            )
+    sections = _SECTIONS.get(cls, {})
+    kwargs = {
+        key: _build(sections[key], value, f"{prefix}{key}.") if key in sections else value
+        for key, value in values.items()
+    }
+    try:
+        return cls(**kwargs)
+    except _FieldError as error:
+        raise _FieldError(f"{prefix}{error.key}", error.reason) from None
+
+
+# --- PID ---------------------------------------------------------------------------------------
+
+
+class PID:
+    """One PID controller with an integral clamp and optional anti-windup.
+
+    Args:
+        gains: the :class:`PIDGains`.
+        output_limit: bound of the output ``|u|`` (``inf``: none).
+    """
+
+    def __init__(self, gains: PIDGains, output_limit: float = math.inf) -> None:
+        self.gains = gains
+        self.output_limit = output_limit
+        self.reset()
+
+    def reset(self) -> None:
+        """Clear the integral and the previous error (the next derivative is 0)."""
+        self.integral = 0.0
+        """The integral state ``∫ i·e dt`` [u]."""
+        self._last_error: float | None = None
+
+    def update(self, error: float, dt: float) -> float:
+        """The output for ``error`` after ``dt`` [s] since the last update."""
+        g = self.gains
+        derivative = 0.0 if self._last_error is None or dt <= 0 else (error - self._last_error) / dt
+        self._last_error = error
+        before = self.integral
+        self.integral += g.i * error * dt
+        if g.antiwindup:
+            self.integral = max(-g.i_clamp, min(g.i_clamp, self.integral))
+        i_term = max(-g.i_clamp, min(g.i_clamp, self.integral))
+        raw = g.p * error + i_term + g.d * derivative
+        limit = self.output_limit
+        output = max(-limit, min(limit, raw))
+        if g.antiwindup and output != raw and (raw - output) * (self.integral - before) > 0:
+            # Saturated and the integral would drive further into saturation: freeze it.
+            self.integral = before
+        return output
+
+
+# --- stabilizer --------------------------------------------------------------------------------
+
+
+class Stabilizer:
+    """The closed loop between engine and IK: call :meth:`update` once per tick.
+
+    Args:
+        config: what to do (:class:`StabilizerConfig`).
+        robot: the robot; its leg joints, actuator order and actuator gains (for the effort
+            source) are read once.
+
+    Attributes:
+        last_error: (pitch, roll) fused-angle error ``goal − measured`` of the last tick [rad].
+        last_correction: (pitch, roll) PID outputs of the last tick [m or rad].
+        resets: number of phase resets fired since :meth:`reset`.
+        pauses: number of pauses requested since :meth:`reset`.
+    """
+
+    def __init__(self, config: StabilizerConfig, robot: Robot) -> None:
+        if not isinstance(config, StabilizerConfig):
+            raise ParameterError(f"config must be a StabilizerConfig, got {type(config).__name__}")
+        self.config = config
+        self.robot = robot
+        limit = config.pid.output_limit
+        self.pitch_pid = PID(config.pid.pitch, limit)
+        self.roll_pid = PID(config.pid.roll, limit)
+        actuators = robot.actuator_joints
+        self._leg_index = {
+            side: np.array([actuators.index(name) for name in robot.leg_joints[side]])
+            for side in ("left", "right")
+        }
+        self._actuator_model: tuple[np.ndarray, ...] | None = None
+        if config.phase_reset.effort.active:
+            model = robot.make_model()
+            force_range = np.where(
+                model.actuator_forcelimited[:, None].astype(bool),
+                model.actuator_forcerange,
+                np.array((-np.inf, np.inf)),
+            )
+            self._actuator_model = (
+                model.actuator_gainprm[:, 0].copy(),
+                model.actuator_biasprm[:, :3].copy(),
+                force_range,
+            )
+        self.reset()
+
+    def reset(self) -> None:
+        """Back to the start: PIDs and the IMU filter cleared, counters zeroed."""
+        self.pitch_pid.reset()
+        self.roll_pid.reset()
+        self._acc_y_filtered: float | None = None
+        self._last_state: WalkState | None = None
+        self._last_phase: float | None = None
+        self._rest_time = 0.0
+        self.last_error = (0.0, 0.0)
+        self.last_correction = (0.0, 0.0)
+        self.resets = 0
+        self.pauses = 0
+
+    def update(
+        self,
+        engine: WalkEngine,
+        output: WalkOutput,
+        observation: Mapping[str, np.ndarray],
+        dt: float,
+        action: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """One tick: drive the engine hooks and return the corrected ``support_to_trunk``.
+
+        Args:
+            engine: the engine that produced ``output``; its phase rest is set, and it may get an
+                :meth:`~qwalk.engine.WalkEngine.end_step` or a
+                :meth:`~qwalk.engine.WalkEngine.request_pause` (effective from the next update).
+            output: this tick's engine output.
+            observation: the ``QuinticWalk-v0`` observation (``imu_quat``, ``gyro``,
+                ``accelerometer``, ``joint_pos``, ``joint_vel``, ``foot_pressure``).
+            dt: the control period [s].
+            action: the joint targets sent on the previous tick (for the effort source).
+
+        Returns:
+            (4, 4) pose of the trunk in the support-sole frame, corrected by the PID.
+        """
+        cfg = self.config
+        state = output.state
+        if state is not WalkState.IDLE and self._last_state in (None, WalkState.IDLE):
+            # The walk starts: the reference resets the PID when a walk starts from standing.
+            self.pitch_pid.reset()
+            self.roll_pid.reset()
+        self._last_state = state
+        engine.set_phase_rest(cfg.phase_rest)
+        self._filter_imu(observation, dt)
+        self._phase_reset(engine, output, observation, dt, action)
+        measured = fused_from_quat(observation["imu_quat"])
+        self._stability_stop(engine, output, observation)
+        support_to_trunk = output.support_to_trunk
+        if not cfg.pid.active or state is WalkState.IDLE:
+            self.last_error = self.last_correction = (0.0, 0.0)
+            return support_to_trunk
+        goal = fused_from_matrix(support_to_trunk[:3, :3])
+        error_pitch = goal.pitch - measured.pitch
+        error_roll = goal.roll - measured.roll
+        u_pitch = self.pitch_pid.update(error_pitch, dt)
+        u_roll = self.roll_pid.update(error_roll, dt)
+        self.last_error = (error_pitch, error_roll)
+        self.last_correction = (u_pitch, u_roll)
+        corrected = support_to_trunk.copy()
+        if cfg.pid.mode == "translation":
+            corrected[0, 3] += u_pitch
+            corrected[1, 3] -= u_roll
+        else:
+            target = FusedAngles(goal.yaw, goal.pitch + u_pitch, goal.roll + u_roll, goal.hemi)
+            corrected[:3, :3] = _matrix_from_quat(quat_from_fused(target))
+        return corrected
+
+    # -- parts -------------------------------------------------------------------------------
+
+    def _filter_imu(self, observation: Mapping[str, np.ndarray], dt: float) -> None:
+        acc_y = float(observation["accelerometer"][1])
+        if self._acc_y_filtered is None:
+            self._acc_y_filtered = acc_y
+            return
+        alpha = 1.0 - math.exp(-dt / self.config.phase_reset.imu.tau)
+        self._acc_y_filtered += alpha * (acc_y - self._acc_y_filtered)
+
+    def _contact(
+        self,
+        output: WalkOutput,
+        observation: Mapping[str, np.ndarray],
+        fraction: float,
+        action: np.ndarray | None,
+    ) -> bool:
+        """Whether an active source sees the flying foot on the ground past its min phase."""
+        sources = self.config.phase_reset
+        flying = "right" if output.left_support else "left"
+        pressure = sources.pressure
+        if pressure.active and fraction > pressure.min_phase:
+            cells = np.asarray(observation["foot_pressure"])
+            start = _LEGS_PER_FOOT if flying == "right" else 0
+            if float(cells[start : start + _LEGS_PER_FOOT].sum()) > pressure.threshold:
+                return True
+        effort = sources.effort
+        if (
+            effort.active
+            and fraction > effort.min_phase
+            and action is not None
+            and self._leg_effort(flying, observation, action) > effort.threshold
+        ):
+            return True
+        imu = sources.imu
+        return (
+            imu.active
+            and fraction > imu.min_phase
+            and self._acc_y_filtered is not None
+            and abs(self._acc_y_filtered) < imu.threshold
+        )
+
+    def _leg_effort(
+        self, side: str, observation: Mapping[str, np.ndarray], action: np.ndarray
+    ) -> float:
+        """Σ |actuator force| of the leg ``side`` [N·m]: MuJoCo's position servo
+        ``gain·ctrl + b₀ + b₁·q + b₂·q̇``, clamped to the force range."""
+        assert self._actuator_model is not None
+        gain, bias, force_range = self._actuator_model
+        index = self._leg_index[side]
+        q = np.asarray(observation["joint_pos"])[index]
+        qdot = np.asarray(observation["joint_vel"])[index]
+        force = (
+            gain[index] * np.asarray(action)[index]
+            + bias[index, 0]
+            + bias[index, 1] * q
+            + bias[index, 2] * qdot
+        )
+        force = np.clip(force, force_range[index, 0], force_range[index, 1])
+        return float(np.abs(force).sum())
+
+    def _phase_reset(
+        self,
+        engine: WalkEngine,
+        output: WalkOutput,
+        observation: Mapping[str, np.ndarray],
+        dt: float,
+        action: np.ndarray | None,
+    ) -> None:
+        resting = (
+            output.state is WalkState.WALKING
+            and self._last_phase is not None
+            and output.phase == self._last_phase
+        )
+        self._last_phase = output.phase
+        self._rest_time = self._rest_time + dt if resting else 0.0
+        if output.state not in _FLYING_STATES or output.double_support:
+            return
+        fraction = (output.phase % 0.5) / 0.5
+        max_rest = self.config.phase_reset.max_rest
+        timed_out = resting and max_rest > 0.0 and self._rest_time >= max_rest
+        if timed_out or self._contact(output, observation, fraction, action):
+            engine.end_step()
+            self.resets += 1
+            self._rest_time = 0.0
+            self._last_phase = None
+
+    def _stability_stop(
+        self, engine: WalkEngine, output: WalkOutput, observation: Mapping[str, np.ndarray]
+    ) -> None:
+        stop = self.config.stability_stop
+        if not stop.active or output.state not in (WalkState.WALKING, WalkState.PAUSED):
+            return
+        w, x, y, z = (float(c) for c in observation["imu_quat"])
+        roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+        pitch = _asin(2.0 * (w * y - z * x))
+        gyro = observation["gyro"]
+        unstable = (
+            abs(roll) > stop.roll_limit
+            or abs(pitch - output.trunk_xyzrpy[4]) > stop.pitch_limit
+            or abs(float(gyro[0])) > stop.roll_rate_limit
+            or abs(float(gyro[1])) > stop.pitch_rate_limit
+        )
+        if not unstable:
+            return
+        if engine.params.pause_duration != stop.pause_duration:
+            engine.params = engine.params.replace(pause_duration=stop.pause_duration)
+        engine.request_pause()
+        self.pauses += 1
