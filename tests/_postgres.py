@@ -11,6 +11,7 @@ import os
 import shutil
 import socket
 import subprocess
+import tempfile
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -39,47 +40,41 @@ def _as_server_user(command: list[str]) -> list[str]:
 
 
 @contextmanager
-def postgres_server(folder: Path) -> Iterator[str]:
-    """Start a server with trust auth in `folder`; yield a SQLAlchemy URL of database `optuna`."""
+def postgres_server() -> Iterator[str]:
+    """Start a server with trust auth in a new folder; yield a SQLAlchemy URL of database `optuna`.
+
+    The folder is made in the system temp dir (not pytest's, which only root may enter), since
+    the server user must reach it.
+    """
+    folder = Path(tempfile.mkdtemp(prefix="qwalk-postgres-"))
     data, sockets = folder / "data", folder / "sockets"
-    sockets.mkdir(parents=True)
+    sockets.mkdir()
     if os.geteuid() == 0:
         shutil.chown(folder, "postgres")
         shutil.chown(sockets, "postgres")
     port = _free_port()
-    subprocess.run(
-        _as_server_user([_binary("initdb"), "-D", str(data), "-A", "trust", "-U", "postgres"]),
-        check=True,
-        capture_output=True,
-    )
+    _run([_binary("initdb"), "-D", str(data), "-A", "trust", "-U", "postgres"])
     options = f"-h 127.0.0.1 -p {port} -k {sockets} -c max_connections=50 -c fsync=off"
-    subprocess.run(
-        _as_server_user(
-            [
-                _binary("pg_ctl"),
-                "-D",
-                str(data),
-                "-o",
-                options,
-                "-l",
-                str(folder / "log"),
-                "-w",
-                "start",
-            ]
-        ),
-        check=True,
-        capture_output=True,
-        timeout=STARTUP_TIMEOUT,
+    _run(
+        [
+            _binary("pg_ctl"),
+            "-D",
+            str(data),
+            "-o",
+            options,
+            "-l",
+            str(folder / "log"),
+            "-w",
+            "start",
+        ]
     )
     try:
+        createdb = [_binary("createdb"), "-h", "127.0.0.1", "-p", str(port), "-U", "postgres"]
         deadline = time.monotonic() + STARTUP_TIMEOUT
-        while subprocess.run(
-            [_binary("createdb"), "-h", "127.0.0.1", "-p", str(port), "-U", "postgres", "optuna"],
-            capture_output=True,
-        ).returncode:
+        while subprocess.run([*createdb, "optuna"], capture_output=True).returncode:
             if time.monotonic() > deadline:
                 raise RuntimeError(
-                    f"PostgreSQL did not accept connections: {(folder / 'log').read_text()}"
+                    f"PostgreSQL refused connections: {(folder / 'log').read_text()}"
                 )
             time.sleep(0.5)
         yield f"postgresql+psycopg2://postgres@127.0.0.1:{port}/optuna"
@@ -88,3 +83,12 @@ def postgres_server(folder: Path) -> Iterator[str]:
             _as_server_user([_binary("pg_ctl"), "-D", str(data), "-m", "immediate", "stop"]),
             capture_output=True,
         )
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+def _run(command: list[str]) -> None:
+    result = subprocess.run(
+        _as_server_user(command), capture_output=True, text=True, timeout=STARTUP_TIMEOUT
+    )
+    if result.returncode:
+        raise RuntimeError(f"{' '.join(command)} failed: {result.stderr.strip()}")

@@ -20,6 +20,7 @@ from pathlib import Path
 from urllib.parse import urlparse
 
 import optuna
+import sqlalchemy.exc
 from optuna.samplers import BaseSampler
 from optuna.storages import BaseStorage, JournalStorage, RDBStorage
 from optuna.storages.journal import JournalFileBackend
@@ -46,6 +47,10 @@ HEARTBEAT_INTERVAL = 10.0
 """Seconds between a running trial's heartbeats in an RDB storage."""
 GRACE_PERIOD = 30.0
 """Seconds without a heartbeat after which a RUNNING trial is failed as stale."""
+
+STORAGE_ATTEMPTS = 5
+STORAGE_RETRY_SECONDS = 0.5
+"""Back-off step between attempts to open a storage whose schema another worker creates."""
 
 WORKER_ATTR = "worker"
 """User attribute holding "host:pid" of the process that runs a trial."""
@@ -105,11 +110,13 @@ def open_storage(
 ) -> BaseStorage:
     """An Optuna storage for a URL: an RDB URL (sqlite, postgresql, mysql) or a journal file.
 
-    A journal file is written ``journal:///path/to/file.log`` or given as a path ending in
+    A journal file is written ``journal:///relative/file.log`` (``journal:////absolute/...``,
+    like SQLite URLs) or given as a path ending in
     ``.log`` or ``.journal``. RDB storages get heartbeats so that a killed worker's trial is failed.
     """
-    if url.startswith("journal://") or url.endswith((".log", ".journal")):
-        path = Path(url.removeprefix("journal://")) if url.startswith("journal://") else Path(url)
+    if url.startswith("journal:///") or url.endswith((".log", ".journal")):
+        # As in SQLAlchemy's sqlite URLs: three slashes then a relative path, four for absolute.
+        path = Path(url.removeprefix("journal:///"))
         if not path.parent.is_dir():
             raise QwalkError(f"journal storage folder does not exist: {path.parent}")
         return JournalStorage(JournalFileBackend(str(path)))
@@ -125,17 +132,30 @@ def open_storage(
         if not url.startswith(f"{scheme}:///") or not db_path.name:
             raise QwalkError(f"bad storage URL {url!r}: an SQLite URL is sqlite:///path/to/file.db")
         db_path.parent.mkdir(parents=True, exist_ok=True)
-    try:
-        return RDBStorage(
-            url,
-            heartbeat_interval=int(heartbeat_interval),
-            grace_period=int(grace_period),
-            engine_kwargs={"pool_pre_ping": True},
-        )
-    except (ImportError, ModuleNotFoundError) as error:
-        raise QwalkError(f"storage {url!r} needs a database driver: {error}") from error
-    except Exception as error:  # SQLAlchemy raises many types; all mean "cannot open this URL".
-        raise QwalkError(f"cannot open storage {url!r}: {str(error).splitlines()[0]}") from error
+    return _open_rdb(url, heartbeat_interval=heartbeat_interval, grace_period=grace_period)
+
+
+def _open_rdb(url: str, *, heartbeat_interval: float, grace_period: float) -> RDBStorage:
+    """Open an RDB storage, retrying while another worker is creating the same tables."""
+    for attempt in range(1, STORAGE_ATTEMPTS + 1):
+        try:
+            return RDBStorage(
+                url,
+                heartbeat_interval=int(heartbeat_interval),
+                grace_period=int(grace_period),
+                engine_kwargs={"pool_pre_ping": True},
+            )
+        except ImportError as error:
+            raise QwalkError(f"storage {url!r} needs a database driver: {error}") from error
+        except sqlalchemy.exc.IntegrityError:
+            # Workers started together on a new database race to create its schema.
+            if attempt == STORAGE_ATTEMPTS:
+                raise
+            time.sleep(STORAGE_RETRY_SECONDS * attempt)
+        except sqlalchemy.exc.SQLAlchemyError as error:
+            message = str(error).splitlines()[0]
+            raise QwalkError(f"cannot open storage {url!r}: {message}") from error
+    raise AssertionError("unreachable")
 
 
 def make_sampler(config: StudyConfig, *, worker: int = 0) -> BaseSampler:
@@ -420,5 +440,7 @@ def load_existing_study(name: str, storage_url: str) -> Study:
 
 
 logging.getLogger("optuna").propagate = False
+# Per-trial INFO lines would drown the progress bar; the trials' details are in the storage.
+optuna.logging.set_verbosity(optuna.logging.WARNING)
 # Heartbeats and metric names are stable in use; Optuna still labels them experimental.
 warnings.filterwarnings("ignore", category=optuna.exceptions.ExperimentalWarning)
