@@ -14,8 +14,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from qwalk.errors import ParameterError
-from qwalk.ik import IKResult, LegIK
+from qwalk.engine import WalkEngine
+from qwalk.errors import ParameterError, RobotError
+from qwalk.ik import IKResult, JointCoupling, LegIK
 from qwalk.robots import Robot, load_robot
 
 POSITION_TOL = 1e-3  # [m] the accuracy the walk needs
@@ -242,3 +243,200 @@ def test_rejects_an_unknown_method(robot: Robot) -> None:
     message = r"unknown IK method 'bfgs'; choose one of \['mink', 'newton'\]"
     with pytest.raises(ParameterError, match=message):
         LegIK(robot, method="bfgs")  # type: ignore[arg-type]
+
+
+# --- Coupled joints: the NAO's one HipYawPitch motor (RHipYawPitch = LHipYawPitch) ---------------
+
+NAO_HIP_YAW_PITCH = (0, 6)
+"""Indices of LHipYawPitch and RHipYawPitch in the NAO's leg order."""
+TURN_COMMAND = (0.0, 0.0, 0.5)
+"""(vx [m/s], vy [m/s], wz [rad/s]): turning in place."""
+TURN_ROTATION_LIMIT = 0.1
+"""[rad] Largest sole rotation error the coupling leaves while turning (measured 0.077)."""
+TURN_TILT_LIMIT = 0.005
+"""[rad] ... of which the part that is not yaw (about the sole's normal)."""
+
+
+@pytest.fixture(scope="module")
+def nao() -> Robot:
+    return load_robot("nao")
+
+
+@pytest.fixture(scope="module")
+def nao_fk(nao: Robot) -> FullModelFK:
+    return FullModelFK(nao)
+
+
+def _coupled_configuration(fk: FullModelFK, rng: np.random.Generator) -> np.ndarray:
+    q = np.clip(fk.seed + rng.uniform(-0.2, 0.2, fk.seed.size), fk.lower, fk.upper)
+    left, right = NAO_HIP_YAW_PITCH
+    q[right] = q[left]
+    return q
+
+
+def test_nao_hip_yaw_pitch_is_one_variable(nao: Robot) -> None:
+    assert LegIK(nao).couplings == (
+        JointCoupling(
+            dependent="RHipYawPitch",
+            independent="LHipYawPitch",
+            ratio=1.0,
+            offset=0.0,
+            equality="hip_yaw_pitch_coupling",
+        ),
+    )
+    assert LegIK(load_robot("wolfgang")).couplings == ()
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_nao_reaches_targets_of_coupled_configurations(
+    nao: Robot, nao_fk: FullModelFK, method: str
+) -> None:
+    ik = LegIK(nao, method=method)
+    rng = np.random.default_rng(5)
+    left, right = NAO_HIP_YAW_PITCH
+    for _ in range(10):
+        q_true = _coupled_configuration(nao_fk, rng)
+        targets = nao_fk.trunk_to_soles(q_true)
+        ik.reset()
+        result = ik.solve(*targets)
+        assert result.q[left] == pytest.approx(result.q[right], abs=1e-12)
+        assert result.position_error <= ik.position_tolerance
+        assert result.rotation_error <= ik.rotation_tolerance
+        position, rotation = nao_fk.errors(result.q, targets)
+        assert position <= POSITION_TOL
+        assert rotation <= ROTATION_TOL
+        assert position == pytest.approx(result.position_error, abs=1e-9)
+        assert rotation == pytest.approx(result.rotation_error, abs=1e-9)
+        np.testing.assert_allclose(result.q, q_true, atol=5e-3)
+        assert nao_fk.within_limits(result.q)
+
+
+def test_nao_mink_and_newton_agree(nao: Robot, nao_fk: FullModelFK) -> None:
+    tight = {
+        "position_tolerance": 1e-9,
+        "rotation_tolerance": 1e-8,
+        "step_tolerance": 1e-12,
+        "iterations": 50,
+    }
+    solvers = [LegIK(nao, method=method, **tight) for method in METHODS]
+    rng = np.random.default_rng(8)
+    for _ in range(5):
+        targets = nao_fk.trunk_to_soles(_coupled_configuration(nao_fk, rng))
+        mink_result, newton_result = (solver.solve(*targets) for solver in solvers)
+        np.testing.assert_allclose(mink_result.q, newton_result.q, atol=1e-6)
+
+
+def _turning_targets(robot: Robot, seconds: float) -> list[tuple[np.ndarray, np.ndarray]]:
+    engine = WalkEngine(robot.default_params)
+    return [
+        engine.update(CONTROL_DT, TURN_COMMAND, stop=False).trunk_to_soles()
+        for _ in range(round(seconds / CONTROL_DT))
+    ]
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_nao_tracks_a_turning_walk(nao: Robot, nao_fk: FullModelFK, method: str) -> None:
+    """Turning in place needs the two hip yaw-pitch angles to differ; the one shared joint
+    leaves a residual, which goes into the soles' yaw and is reported as it is."""
+    ik = LegIK(nao, method=method)
+    left, right = NAO_HIP_YAW_PITCH
+    worst_position = worst_rotation = worst_tilt = 0.0
+    for tick, targets in enumerate(_turning_targets(nao, 2.0)):
+        result = ik.solve(*targets)
+        assert result.q[left] == pytest.approx(result.q[right], abs=1e-12), f"tick {tick}"
+        position, rotation = nao_fk.errors(result.q, targets)
+        assert position == pytest.approx(result.position_error, abs=1e-9)
+        assert rotation == pytest.approx(result.rotation_error, abs=1e-9)
+        assert result.iterations <= 6, f"tick {tick}: {result.iterations} iterations"
+        for pose, target in zip(nao_fk.trunk_to_soles(result.q), targets, strict=True):
+            # The rotation error in the sole frame: z is the sole normal, x and y tilt it.
+            tilt = (pose[:3, :3].T @ _rotation_vector(target[:3, :3] @ pose[:3, :3].T))[:2]
+            worst_tilt = max(worst_tilt, float(np.linalg.norm(tilt)))
+        worst_position, worst_rotation = (
+            max(worst_position, position),
+            max(worst_rotation, rotation),
+        )
+        assert nao_fk.within_limits(result.q)
+    assert worst_position <= POSITION_TOL
+    assert ROTATION_TOL < worst_rotation <= TURN_ROTATION_LIMIT  # a residual there is, and small
+    assert worst_tilt <= TURN_TILT_LIMIT
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_nao_support_sole_takes_the_residual_last(
+    nao: Robot, nao_fk: FullModelFK, method: str
+) -> None:
+    """The left sole yawed 0.1 rad out: unreachable with the right sole straight."""
+    ik = LegIK(nao, method=method)
+    left, right = nao_fk.trunk_to_soles(nao_fk.seed)
+    yawed = left.copy()
+    yaw = 0.1  # [rad]
+    yawed[:3, :3] = (
+        np.array(
+            [[math.cos(yaw), -math.sin(yaw), 0.0], [math.sin(yaw), math.cos(yaw), 0.0], [0, 0, 1]]
+        )
+        @ left[:3, :3]
+    )
+    targets = (yawed, right)
+    residuals = {}
+    for support in (None, "left", "right"):
+        ik.reset()
+        result = ik.solve(*targets, support=support)
+        poses = nao_fk.trunk_to_soles(result.q)
+        residuals[support] = [
+            _angle(pose[:3, :3].T @ target[:3, :3])
+            for pose, target in zip(poses, targets, strict=True)
+        ]
+        assert result.position_error <= POSITION_TOL
+        assert result.rotation_error == pytest.approx(max(residuals[support]), abs=1e-9)
+    # Equal weights split the 0.1 rad; a support sole keeps ~1 % of it (weight 10, cost 100).
+    assert residuals[None] == pytest.approx([0.05, 0.05], abs=0.005)
+    assert residuals["left"][0] < 0.002 and residuals["left"][1] > 0.09
+    assert residuals["right"][1] < 0.002 and residuals["right"][0] > 0.09
+
+
+def test_rejects_an_unknown_support_sole(nao: Robot, nao_fk: FullModelFK) -> None:
+    message = r"unknown support sole 'middle'; choose one of \['left', 'right'\]"
+    with pytest.raises(ParameterError, match=message):
+        LegIK(nao).solve(*nao_fk.trunk_to_soles(nao_fk.seed), support="middle")  # type: ignore[arg-type]
+
+
+class _EditedRobot:
+    """The attributes LegIK reads from a robot, with its spec edited by `edit`."""
+
+    def __init__(self, robot: Robot, edit, ik_seed: dict[str, float] | None = None) -> None:  # type: ignore[no-untyped-def]
+        self._robot, self._edit = robot, edit
+        self.name, self.trunk_body = robot.name, robot.trunk_body
+        self.sole_sites, self.leg_joints = robot.sole_sites, robot.leg_joints
+        self.ik_seed = robot.ik_seed if ik_seed is None else ik_seed
+
+    def make_spec(self) -> mujoco.MjSpec:
+        spec = self._robot.make_spec()
+        self._edit(spec.equalities[0])
+        return spec
+
+
+def test_rejects_a_nonlinear_joint_equality(nao: Robot) -> None:
+    def quadratic(equality: mujoco.MjsEquality) -> None:
+        equality.data[2] = 0.5
+
+    message = (
+        r"joint equality 'hip_yaw_pitch_coupling' of nao is not linear \(polycoef "
+        r"\[0.0, 1.0, 0.5, 0.0, 0.0\]\); LegIK supports q1 = a0 \+ a1 q2 only"
+    )
+    with pytest.raises(RobotError, match=message):
+        LegIK(_EditedRobot(nao, quadratic))  # type: ignore[arg-type]
+
+
+def test_rejects_a_seed_that_breaks_a_coupling(nao: Robot) -> None:
+    seed = {**nao.ik_seed, "LHipYawPitch": -0.1}
+    message = r"ik_seed of nao breaks the joint equality 'hip_yaw_pitch_coupling'"
+    with pytest.raises(RobotError, match=message):
+        LegIK(_EditedRobot(nao, lambda equality: None, seed))  # type: ignore[arg-type]
+
+
+def test_an_inactive_equality_is_not_a_coupling(nao: Robot) -> None:
+    def deactivate(equality: mujoco.MjsEquality) -> None:
+        equality.active = False
+
+    assert LegIK(_EditedRobot(nao, deactivate)).couplings == ()  # type: ignore[arg-type]

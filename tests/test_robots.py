@@ -69,7 +69,8 @@ def test_unknown_robot_lists_the_available_ones() -> None:
         load_robot("no_such_robot")
     assert str(error.value) == (
         f"unknown robot 'no_such_robot'; the built-in robots are: {', '.join(list_robots())} "
-        "(or give the path of an MJCF .xml file with a robot.yaml beside it)"
+        "(or give the path of a URDF .urdf file, or of an MJCF .xml file with a robot.yaml "
+        "beside it)"
     )
 
 

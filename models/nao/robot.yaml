@@ -51,7 +51,23 @@ ik_seed:
   RAnklePitch: -0.6485
   RAnkleRoll: 0.0094
 
-default_params: {}      # WalkParams overrides (none yet: the IK does not know the coupling)
+# Hand-tuned on the grass (qwalk.walk.run_walk, 10 s): the IK solves the coupled HipYawPitch as one
+# joint (qwalk.ik.JointCoupling). x_bias cancels a backward creep when stepping in place.
+default_params:         # WalkParams overrides
+  freq: 2.0
+  double_support_ratio: 0.03192
+  trunk_height: 0.29
+  foot_distance: 0.11
+  foot_rise: 0.04
+  trunk_pitch: 0.1
+  trunk_pitch_p_coef_forward: 0.22241
+  trunk_pitch_p_coef_turn: 0.16552
+  trunk_phase: -0.00477
+  trunk_swing: 0.26477
+  trunk_z_movement: 0.0
+  trunk_x_offset: 0.01
+  trunk_y_offset: 0.0
+  x_bias: 0.006                 # [m per step]
 
 search_space:           # robot-specific ranges [lo, hi], reference §3.1 (PPS "nao" row)
   trunk_height: [0.28, 0.34]

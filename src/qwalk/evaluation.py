@@ -150,6 +150,9 @@ class _Trial:
         self.seed = seed
         self.sim_seconds = 0.0
         self._gravity = self.env.model.opt.gravity.copy()
+        model = self.env.model
+        trunk = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, robot.trunk_body)
+        self._root = int(model.jnt_qposadr[model.body_jntadr[trunk]])
 
     def reinitialise(self) -> None:
         """Step in the air without gravity, then put the robot down in the pose of the params.
@@ -178,8 +181,14 @@ class _Trial:
         self.env.place_base(height=height, pitch=self.params.trunk_pitch)
 
     def run(self, command: tuple[float, float, float]) -> _RunOutcome:
-        """Drive one ramped run (or, with a zero command, the standing test)."""
+        """Drive one ramped run (or, with a zero command, the standing test).
+
+        The loop talks to MuJoCo directly instead of through ``env.step``: the open-loop
+        controller needs only the command, and building observations and infos every tick would
+        cost as much as the controller itself. Falls are judged from the trunk's free joint.
+        """
         env, config = self.env, self.config
+        model, data, root = env.model, env.data, self._root
         standing = not any(command)
         schedule = (
             [(config.standing_seconds, 0.0)]
@@ -187,43 +196,41 @@ class _Trial:
             else [*config.ramp, (config.stop_seconds, 0.0)]
         )
         self.controller.stop = standing
-        start_pos = env.data.qpos[:3].copy()
-        start_yaw = _yaw(env.data.qpos[3:7])
-        yaw_total, last_yaw = 0.0, start_yaw
-        obs = env.observation()
+        start_pos = data.qpos[root : root + 3].copy()
+        start_yaw = last_yaw = _yaw(data.qpos[root + 3 : root + 7])
+        yaw_total = 0.0
+        substeps = env.n_substeps
         tick = 0
         for duration, fraction in schedule:
-            env.set_command(*(fraction * c for c in command))
+            observation = {"command": tuple(fraction * c for c in command)}
             if fraction == 0.0:
                 self.controller.stop = True
             for _ in range(round(duration / env.dt)):
-                obs, _, terminated, _, info = env.step(self.controller.act(obs))
+                data.ctrl[:] = self.controller.act(observation)
+                mujoco.mj_step(model, data, nstep=substeps)
                 tick += 1
-                yaw = info["base_rpy"][2]
+                yaw = _yaw(data.qpos[root + 3 : root + 7])
                 yaw_total += _wrap(yaw - last_yaw)
                 last_yaw = yaw
-                reason = self._failure(info)
-                if reason or terminated:
+                reason = self._failure()
+                if reason:
                     self.sim_seconds += tick * env.dt
-                    return _RunOutcome(np.zeros(3), 0.0, True, reason or "fell")
+                    return _RunOutcome(np.zeros(3), 0.0, True, reason)
         self.sim_seconds += tick * env.dt
-        travelled = env.data.qpos[:3] - start_pos
+        travelled = data.qpos[root : root + 3] - start_pos
         heading = _rotation_z(-start_yaw) @ travelled
         return _RunOutcome(heading, yaw_total, False, "")
 
-    def _failure(self, info: dict) -> str:
-        data = self.env.data
-        if not np.all(np.isfinite(data.qpos)) or not np.all(np.isfinite(data.qvel)):
-            return "diverged: NaN in the state"
-        if data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0:
+    def _failure(self) -> str:
+        data, root = self.env.data, self._root
+        if not math.isfinite(data.qpos[root + 2]) or data.warning[_BADQACC].number > 0:
             return "diverged: MuJoCo instability warning"
         ik = self.controller.last_ik
         if ik is not None and ik.position_error > self.config.ik_error_limit:
             return f"IK failed: sole error {ik.position_error:.3f} m"
-        rpy = info["base_rpy"]
-        if abs(rpy[0]) > self.config.fall_angle or abs(rpy[1]) > self.config.fall_angle:
+        if _tilt_beyond(data.qpos[root + 3 : root + 7], self.config.fall_angle):
             return "fell: trunk tilted beyond the fall angle"
-        if info["base_pos"][2] < 0.5 * self.params.trunk_height:
+        if data.qpos[root + 2] < 0.5 * self.params.trunk_height:
             return "fell: trunk below half the trunk height"
         return ""
 
@@ -239,6 +246,17 @@ class _RunOutcome:
     """Unwrapped heading change [rad]."""
     fell: bool
     reason: str
+
+
+_BADQACC = mujoco.mjtWarning.mjWARN_BADQACC
+
+
+def _tilt_beyond(quat_wxyz: np.ndarray, limit: float) -> bool:
+    """Whether |roll| or |pitch| (ZYX Euler angles of the trunk) exceeds ``limit`` [rad]."""
+    w, x, y, z = quat_wxyz
+    roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+    pitch = math.asin(max(-1.0, min(1.0, 2.0 * (w * y - z * x))))
+    return abs(roll) > limit or abs(pitch) > limit
 
 
 def _yaw(quat_wxyz: np.ndarray) -> float:

@@ -304,11 +304,14 @@ class LegIK:
         result = ik.solve(left, right)   # result.q: leg joint targets [rad]
 
     The problem solved at each iteration, with ``e`` the 6-D pose error of each sole (position
-    [m], rotation [rad]), ``J`` its Jacobian and ``q*`` the bent-knee seed, is::
+    [m], rotation [rad]), ``J`` its Jacobian, ``w`` its weight (1, or `support_weight` for the
+    support sole when `solve` is told it) and ``q*`` the bent-knee seed, is::
 
-        min_dq  Σ_soles |J dq - e|²  +  posture_cost² |q + dq - q*|²
-                + (damping + lm_damping · Σ|e|²) |dq|²
-        s.t.    q_min <= q + dq <= q_max
+        min_dq  Σ_soles w² |J dq - e|²  +  posture_cost² |q + dq - q*|²
+                + (damping + lm_damping · Σ w²|e|²) |dq|²
+        s.t.    q_min <= q + dq <= q_max,   dq_dependent = ratio · dq_independent
+
+    the last for every `JointCoupling` of the robot (none on most robots).
 
     Args:
         robot: the robot (only `make_spec`, `trunk_body`, `sole_sites`, `leg_joints`, `ik_seed`
@@ -323,10 +326,23 @@ class LegIK:
             unreachable targets small.
         posture_cost: weight of the posture task towards the seed; small, so that it only picks
             a solution (bent knees) and barely biases the sole poses.
+        support_weight: [unitless, >= 1] weight of the support sole's pose error when `solve`
+            is given ``support``; with coupled joints it sends the residual to the other sole.
+        yaw_weight: [unitless, in (0, 1]] with coupled joints, weight of each sole's yaw error
+            (its rotation about its own normal z) relative to the other rows, so that the
+            residual goes into the soles' yaw, not into their positions, roll or pitch. Not
+            used without couplings.
+        step_tolerance: [rad] (or [m]) with coupled joints, a solve also stops once a step moves
+            no joint by more than this (the targets are then met as well as they can be).
+
+    Attributes:
+        couplings: the robot's `JointCoupling` s (empty for most robots).
 
     Raises:
-        ParameterError: an unknown method or a non-positive iteration count or tolerance.
-        RobotError: the robot's legs cannot be made into a fixed-base model (see messages).
+        ParameterError: an unknown method, a non-positive iteration count or tolerance, or a
+            support weight below 1.
+        RobotError: the robot's legs cannot be made into a fixed-base model, its joint
+            equalities are not supported, or `ik_seed` breaks them (see messages).
     """
 
     def __init__(
@@ -340,15 +356,22 @@ class LegIK:
         damping: float = 1e-8,
         lm_damping: float = 0.1,
         posture_cost: float = 1e-3,
+        support_weight: float = 10.0,
+        yaw_weight: float = 0.1,
+        step_tolerance: float = 1e-5,
     ) -> None:
         if method not in METHODS:
             raise ParameterError(f"unknown IK method {method!r}; choose one of {list(METHODS)}")
         if iterations < 1:
             raise ParameterError(f"iterations must be at least 1, got {iterations}")
-        if position_tolerance <= 0.0 or rotation_tolerance <= 0.0:
+        if position_tolerance <= 0.0 or rotation_tolerance <= 0.0 or step_tolerance <= 0.0:
             raise ParameterError("IK tolerances must be positive")
         if damping < 0.0 or lm_damping < 0.0 or posture_cost < 0.0:
             raise ParameterError("IK damping, lm_damping and posture_cost must be >= 0")
+        if not support_weight >= 1.0:
+            raise ParameterError(f"support_weight must be at least 1, got {support_weight}")
+        if not 0.0 < yaw_weight <= 1.0:
+            raise ParameterError(f"yaw_weight must be in (0, 1], got {yaw_weight}")
         self.robot = robot
         self.method: IKMethod = method
         self.iterations = iterations
@@ -357,6 +380,9 @@ class LegIK:
         self.damping = damping
         self.lm_damping = lm_damping
         self.posture_cost = posture_cost
+        self.support_weight = support_weight
+        self.yaw_weight = yaw_weight
+        self.step_tolerance = step_tolerance
 
         self.model = _fixed_base_model(robot)
         model = self.model
@@ -380,6 +406,7 @@ class LegIK:
         ]
         if outside:
             raise RobotError(f"ik_seed of {robot.name} is outside the limits of joints {outside}")
+        self.couplings = _joint_couplings(model, robot)
 
         self._configuration = mink.Configuration(model)
         self._data = self._configuration.data
@@ -397,6 +424,11 @@ class LegIK:
         self._posture_task.set_target(self._seed)
         self._tasks = [*self._sole_tasks, self._posture_task]
         self._limits = [mink.ConfigurationLimit(model)]
+        self._constraints = (
+            [mink.EqualityConstraintTask(model, cost=1.0, equalities=list(range(model.neq)))]
+            if model.neq
+            else None
+        )
 
         # Preallocated buffers, and views into them and into MjData (whose arrays never move).
         nv = model.nv
@@ -424,13 +456,77 @@ class LegIK:
             )
             for i, site in enumerate(self._site_ids)
         )
+        self._row_weights = np.ones(12)
+        self._weighted_error = np.zeros(12)
+        self._init_reduced_coordinates()
+        self._set_support(None)
         self.reset()
+
+    def _init_reduced_coordinates(self) -> None:
+        """Buffers of the reduced Newton step: ``q = q_off + T z`` and the ranges of ``z``.
+
+        Without couplings ``T`` is the identity (used when `solve` weighs a support sole).
+
+        Raises:
+            RobotError: the seed breaks a coupling, or a coupled pair has no common range.
+        """
+        model, robot = self.model, self.robot
+        adr = {model.joint(j).name: int(model.jnt_qposadr[j]) for j in range(model.njnt)}
+        dependent = {adr[c.dependent] for c in self.couplings}
+        independent = [i for i in range(model.nv) if i not in dependent]
+        column = {i: k for k, i in enumerate(independent)}
+        nz = len(independent)
+        self._independent = np.array(independent)
+        self._expand = np.zeros((model.nv, nz))
+        self._expand[independent, range(nz)] = 1.0
+        self._q_offset = np.zeros(model.nv)
+        self._z_min = self._q_min[self._independent].copy()
+        self._z_max = self._q_max[self._independent].copy()
+        for c in self.couplings:
+            d, k = adr[c.dependent], column[adr[c.independent]]
+            self._expand[d, k] = c.ratio
+            self._q_offset[d] = c.offset
+            seed = c.offset + c.ratio * self._seed[adr[c.independent]]
+            if abs(seed - self._seed[d]) > COUPLING_TOLERANCE:
+                raise RobotError(
+                    f"ik_seed of {robot.name} breaks the joint equality {c.equality!r}: "
+                    f"{c.dependent} = {self._seed[d]}, but {c.offset} + {c.ratio} * "
+                    f"{c.independent} = {seed}"
+                )
+            if c.ratio == 0.0:
+                continue
+            lo, hi = sorted(
+                ((self._q_min[d] - c.offset) / c.ratio, (self._q_max[d] - c.offset) / c.ratio)
+            )
+            self._z_min[k] = max(self._z_min[k], lo)
+            self._z_max[k] = min(self._z_max[k], hi)
+            if self._z_min[k] > self._z_max[k]:
+                raise RobotError(
+                    f"the coupled leg joints {c.independent!r} and {c.dependent!r} of "
+                    f"{robot.name} have no common range"
+                )
+        self._metric = self._expand.T @ self._expand
+        self._z = np.zeros(nz)
+        self._z_step = np.zeros(nz)
+        self._reduced_jacobian = np.zeros((12, nz))
+        self._reduced_hessian = np.zeros((nz, nz))
+        self._reduced_gradient = np.zeros(nz)
+        self._sole_rotations = tuple(
+            (slice(6 * i + 3, 6 * i + 6), sole[3], np.zeros((3, model.nv)))
+            for i, sole in enumerate(self._soles)
+        )
 
     def reset(self) -> None:
         """Re-seed the next solve with the bent-knee seed `robot.ik_seed` (instead of warm)."""
         self._configuration.update(self._seed)
 
-    def solve(self, trunk_to_left_sole: np.ndarray, trunk_to_right_sole: np.ndarray) -> IKResult:
+    def solve(
+        self,
+        trunk_to_left_sole: np.ndarray,
+        trunk_to_right_sole: np.ndarray,
+        *,
+        support: Side | None = None,
+    ) -> IKResult:
         """Leg joint angles that put the sole sites at the given poses in the trunk frame.
 
         Starts from the previous solution (or the seed after `reset`). Never raises for an
@@ -440,14 +536,19 @@ class LegIK:
             trunk_to_left_sole: (4, 4) homogeneous pose [m] of the left sole site in the trunk
                 frame.
             trunk_to_right_sole: (4, 4) the same for the right sole site.
+            support: the support sole, whose pose error then weighs `support_weight` times
+                more; None weighs both soles equally. It only matters where the two targets
+                are not both reachable (coupled joints, or out of reach).
 
         Returns:
-            The joint angles and the remaining errors, measured by forward kinematics.
+            The joint angles and the remaining errors (unweighted), by forward kinematics.
         """
         self._target_pos[0] = trunk_to_left_sole[:3, 3]
         self._target_pos[1] = trunk_to_right_sole[:3, 3]
         self._target_rot[0] = trunk_to_left_sole[:3, :3]
         self._target_rot[1] = trunk_to_right_sole[:3, :3]
+        if support != self._support:
+            self._set_support(support)
         if self.method == "mink":
             for task, quat, rot, pos in zip(
                 self._sole_tasks,
@@ -459,18 +560,23 @@ class LegIK:
                 mujoco.mju_mat2Quat(quat, rot.ravel())
                 task.transform_target_to_world = mink.SE3(wxyz_xyz=np.concatenate((quat, pos)))
             step = self._mink_step
+        elif self.couplings or support is not None:
+            step = self._newton_step_reduced
         else:
             step = self._newton_step
         position_tol2 = self.position_tolerance**2
         rotation_tol2 = self.rotation_tolerance**2
+        stalled = self.step_tolerance if self.couplings else -math.inf
         iterations = 0
         position_err2, rotation_err2 = self._squared_errors()
         while iterations < self.iterations and (
             position_err2 > position_tol2 or rotation_err2 > rotation_tol2
         ):
-            step()
+            moved = step()
             iterations += 1
             position_err2, rotation_err2 = self._squared_errors()
+            if moved <= stalled:
+                break
         return IKResult(
             q=self._qpos[self._qpos_adr],
             position_error=math.sqrt(position_err2),
@@ -478,13 +584,32 @@ class LegIK:
             iterations=iterations,
         )
 
+    def _set_support(self, support: Side | None) -> None:
+        """Weigh the support sole's error rows by `support_weight` (both 1 for None).
+
+        With couplings the yaw rows are weighted by `yaw_weight` as well: the rotation about the
+        sole's own z axis (its normal), in both paths (mink's `FrameTask` error is in the sole
+        frame; the Newton path rotates its rotation rows into it).
+        """
+        if support is not None and support not in SIDES:
+            raise ParameterError(f"unknown support sole {support!r}; choose one of {list(SIDES)}")
+        yaw = self.yaw_weight if self.couplings else 1.0
+        weights = [self.support_weight if side == support else 1.0 for side in SIDES]
+        for i, (task, weight) in enumerate(zip(self._sole_tasks, weights, strict=True)):
+            self._row_weights[6 * i : 6 * i + 6] = weight
+            self._row_weights[6 * i + 5] = weight * yaw
+            task.set_position_cost(weight)
+            task.set_orientation_cost([weight, weight, weight * yaw])
+        self._support = support
+
     def sole_jacobian(self, q: np.ndarray) -> np.ndarray:
         """(12, n_left + n_right) Jacobian of both sole sites at leg joint angles `q`.
 
-        This is the Jacobian the ``"newton"`` method steps with. Rows: left sole linear velocity
-        [m/s], left angular velocity [rad/s], then the same for the right sole, all in the trunk
-        frame (MuJoCo's world-aligned site Jacobian); columns: the joints in leg order. It does
-        not touch the solver's warm start.
+        This is the Jacobian the ``"newton"`` method steps with (before the couplings reduce
+        it). Rows: left sole linear velocity [m/s], left angular velocity [rad/s], then the same
+        for the right sole, all in the trunk frame (MuJoCo's world-aligned site Jacobian);
+        columns: the joints in leg order, each moved alone. It does not touch the solver's warm
+        start.
 
         Args:
             q: (n_left + n_right,) leg joint angles [rad], in leg order.
@@ -515,8 +640,12 @@ class LegIK:
             max(mujoco.mju_dot(error[3:6], error[3:6]), mujoco.mju_dot(error[9:12], error[9:12])),
         )
 
-    def _mink_step(self) -> None:
-        """One mink QP step from the current joint angles, with forward kinematics after it."""
+    def _mink_step(self) -> float:
+        """One mink QP step from the current joint angles, with forward kinematics after it.
+
+        Returns:
+            The largest joint displacement of the step [rad] (or [m]).
+        """
         velocity = mink.solve_ik(
             self._configuration,
             self._tasks,
@@ -524,15 +653,21 @@ class LegIK:
             QP_SOLVER,
             damping=self.damping,
             limits=self._limits,
+            constraints=self._constraints,
         )
         self._configuration.integrate_inplace(velocity, IK_DT)
+        return float(np.abs(velocity).max()) * IK_DT
 
-    def _newton_step(self) -> None:
+    def _newton_step(self) -> float:
         """One damped least-squares step on `self._error`, clipped to the joint limits, then FK.
 
         ``dq = (JᵀJ + μ I)⁻¹ (Jᵀe + c² (q* - q))`` with ``c = posture_cost``,
         ``μ = c² + damping + lm_damping·|e|²``, ``J`` the (12, nv) sole Jacobian and ``e`` the
-        (12,) sole error of `_squared_errors`.
+        (12,) sole error of `_squared_errors`: the step of a robot without couplings, soles
+        weighted equally (`_newton_step_reduced` otherwise).
+
+        Returns:
+            math.inf: the step size is not measured here (no stall test without couplings).
         """
         model, data = self.model, self._data
         jacobian, error, hessian, gradient = (
@@ -559,6 +694,62 @@ class LegIK:
         np.minimum(qpos, self._q_max, out=qpos)
         np.maximum(qpos, self._q_min, out=qpos)
         mujoco.mj_kinematics(model, data)
+        return math.inf
+
+    def _newton_step_reduced(self) -> float:
+        """The Newton step in the independent joints ``z`` (``q = q_off + T z``), sole-weighted.
+
+        With ``W`` the (12,) sole row weights, ``J`` and ``e`` with their rotation rows in the
+        sole frame (``R_soleᵀ``; the yaw weight is about the sole's normal), ``Jz = W J T`` and
+        ``M = TᵀT``::
+
+            dz = (Jzᵀ Jz + μ M)⁻¹ (Jzᵀ W e + c² Tᵀ (q* - q)),  μ = c² + damping + lm·|W e|²
+
+        the full-coordinate step restricted to the couplings; then ``z`` is clipped to its
+        range (the intersection of the coupled joints' ranges) and ``q = q_off + T z``.
+
+        Returns:
+            The largest joint displacement of the step, before clipping [rad] (or [m]).
+        """
+        model, data = self.model, self._data
+        jacobian, error = self._jacobian, self._weighted_error
+        reduced_jacobian, hessian, gradient = (
+            self._reduced_jacobian,
+            self._reduced_hessian,
+            self._reduced_gradient,
+        )
+        qpos, step, z, z_step = self._qpos, self._step, self._z, self._z_step
+        _site_jacobians(model, data, self._site_ids, jacobian)
+        error[:] = self._error
+        for rows, site_rot, rot_jacobian in self._sole_rotations:
+            # Rotation rows in the sole frame (as mink's FrameTask), where z is the sole normal.
+            mujoco.mju_mulMatTMat(rot_jacobian, site_rot, jacobian[rows])
+            jacobian[rows] = rot_jacobian
+            mujoco.mju_mulMatTVec(error[rows], site_rot, self._error[rows])
+        np.multiply(jacobian, self._row_weights[:, None], out=jacobian)
+        np.multiply(error, self._row_weights, out=error)
+        mujoco.mju_mulMatMat(reduced_jacobian, jacobian, self._expand)
+        posture = self.posture_cost**2
+        mujoco.mju_mulMatTMat(hessian, reduced_jacobian, reduced_jacobian)
+        mujoco.mju_addToScl(
+            hessian.ravel(),
+            self._metric.ravel(),
+            posture + self.damping + self.lm_damping * mujoco.mju_dot(error, error),
+        )
+        mujoco.mju_mulMatTVec(gradient, reduced_jacobian, error)
+        mujoco.mju_sub(step, self._seed, qpos)
+        mujoco.mju_mulMatTVec(z_step, self._expand, step)
+        mujoco.mju_addToScl(gradient, z_step, posture)
+        mujoco.mju_cholFactor(hessian, 0.0)
+        mujoco.mju_cholSolve(z_step, hessian, gradient)
+        np.take(qpos, self._independent, out=z)
+        mujoco.mju_addTo(z, z_step)
+        np.minimum(z, self._z_max, out=z)
+        np.maximum(z, self._z_min, out=z)
+        mujoco.mju_mulMatVec(qpos, self._expand, z)
+        mujoco.mju_addTo(qpos, self._q_offset)
+        mujoco.mj_kinematics(model, data)
+        return float(np.abs(z_step).max())
 
 
 def _site_jacobians(

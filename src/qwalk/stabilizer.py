@@ -54,7 +54,7 @@ from qwalk.engine import WalkState
 from qwalk.errors import ParameterError
 
 if TYPE_CHECKING:
-    from collections.abc import Mapping
+    from collections.abc import Mapping, Sequence
 
     from qwalk.engine import WalkEngine, WalkOutput
     from qwalk.robots import Robot
@@ -73,12 +73,16 @@ __all__ = [
     "fused_from_matrix",
     "fused_from_quat",
     "quat_from_fused",
+    "stabilizer_config",
 ]
 
 PIDMode = Literal["orientation", "translation"]
 PID_MODES: tuple[str, ...] = ("orientation", "translation")
 _FLYING_STATES = (WalkState.START_STEP, WalkState.WALKING, WalkState.KICK, WalkState.STOP_STEP)
 """States with a flying foot, in which a phase reset may end the step."""
+_HOLD_STATES = (WalkState.IDLE, WalkState.PAUSED)
+"""States in which the PID is off and the pose is held: feedback on a robot standing in double
+support rocks it (in MuJoCo the pitch loop oscillates at about 2 Hz there)."""
 _LEGS_PER_FOOT = 4
 """Pressure cells per foot in ``observation["foot_pressure"]`` (left foot first)."""
 
@@ -522,6 +526,33 @@ class StabilizerConfig:
         return path
 
 
+def stabilizer_config(
+    path: str | Path | None = None, sets: Sequence[str] = ()
+) -> StabilizerConfig | None:
+    """The config of the CLI flags ``--stabilizer PATH`` and ``--stabilizer-set KEY=VALUE``.
+
+    None when neither is given (the walk stays open loop); otherwise the file (or the defaults)
+    with each ``KEY=VALUE`` applied, the key dotted (``pid.pitch.p=0.2``) and the value read as
+    YAML (``true``, ``0.2``, ``orientation``).
+
+    Raises:
+        ParameterError: a bad file, key or value, or a ``KEY=VALUE`` without ``=``.
+    """
+    if path is None and not sets:
+        return None
+    config = StabilizerConfig() if path is None else StabilizerConfig.from_yaml(path)
+    changes: dict[str, Any] = {}
+    for item in sets:
+        key, sep, text = item.partition("=")
+        if not sep or not key.strip():
+            raise ParameterError(f"stabilizer setting must be KEY=VALUE, got {item!r}")
+        try:
+            changes[key.strip()] = yaml.safe_load(text)
+        except yaml.YAMLError:
+            raise ParameterError(f"stabilizer setting {item!r}: the value is not valid") from None
+    return config.replace(changes) if changes else config
+
+
 _SECTIONS.update(
     {
         StabilizerConfig: {
@@ -690,8 +721,9 @@ class Stabilizer:
         """
         cfg = self.config
         state = output.state
-        if state is not WalkState.IDLE and self._last_state in (None, WalkState.IDLE):
-            # The walk starts: the reference resets the PID when a walk starts from standing.
+        if state not in _HOLD_STATES and self._last_state in (None, *_HOLD_STATES):
+            # The walk starts (the reference resets the PID when a walk starts from standing)
+            # or resumes after a pause.
             self.pitch_pid.reset()
             self.roll_pid.reset()
         self._last_state = state
@@ -701,7 +733,7 @@ class Stabilizer:
         measured = fused_from_quat(observation["imu_quat"])
         self._stability_stop(engine, output, observation)
         support_to_trunk = output.support_to_trunk
-        if not cfg.pid.active or state is WalkState.IDLE:
+        if not cfg.pid.active or state in _HOLD_STATES:
             self.last_error = self.last_correction = (0.0, 0.0)
             return support_to_trunk
         goal = fused_from_matrix(support_to_trunk[:3, :3])

@@ -16,6 +16,7 @@ from qwalk.envs.quintic_walk import QuinticWalkEnv
 from qwalk.errors import QwalkError
 from qwalk.params import WalkParams
 from qwalk.robots import Robot, load_robot
+from qwalk.stabilizer import StabilizerConfig
 
 __all__ = ["WalkReport", "run_walk"]
 
@@ -104,6 +105,7 @@ def run_walk(
     seconds: float,
     video: str | Path | None = None,
     seed: int = 0,
+    stabilizer: StabilizerConfig | None = None,
 ) -> WalkReport:
     """Walk ``robot`` with ``params`` at command ``cmd`` for ``seconds`` in ``QuinticWalkEnv``.
 
@@ -114,6 +116,7 @@ def run_walk(
         seconds: Duration [s].
         video: Where to write an MP4 of the walk (needs the ``video`` extra, imageio-ffmpeg).
         seed: Seed of the reset noise.
+        stabilizer: Closed-loop stabilization of the controller (None: open loop).
 
     Raises:
         QwalkError: ``seconds`` is not positive, or a video was asked for without imageio.
@@ -124,7 +127,7 @@ def run_walk(
     params = robot.default_params if params is None else params
     writer = _video_writer(video) if video is not None else None
     env = QuinticWalkEnv(robot, render_mode="rgb_array" if writer else None)
-    controller = WalkController(robot, params, control_dt=env.dt)
+    controller = WalkController(robot, params, control_dt=env.dt, stabilizer=stabilizer)
     frame_every = max(1, round(1.0 / (VIDEO_FPS * env.dt)))
     try:
         obs, info = env.reset(seed=seed, options={"command": cmd, "params": params})
