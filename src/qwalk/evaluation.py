@@ -46,6 +46,10 @@ SCALARIZATION_WEIGHTS: dict[str, float] = {
 
 PROTOCOLS = ("paper", "fast")
 
+FAST_STRIDE = 4
+"""Increments per coarse step of the fast ladder: about half the paper's runs on a good walk (a
+stride of 2 measured 26 runs against 21, and agreed no better with the paper's ladder)."""
+
 AIR_HEIGHT = 1.0
 """Trunk height of the steps in the air [m]: far from the floor for any robot here."""
 RESET_HEIGHT_OFFSET = 0.005
@@ -321,13 +325,13 @@ def _ladder_paper(trial: _Trial, name: str, runs: list[RunRecord]) -> float:
 
 
 def _ladder_fast(trial: _Trial, name: str, runs: list[RunRecord]) -> float:
-    """Coarse-to-fine: climb in strides of four increments, then refine the last stride one by one.
+    """Coarse-to-fine: climb in strides of FAST_STRIDE increments, then refine the last stride.
 
     The refinement replays the paper's stopping rule inside the stride, so the result agrees with
     the linear ladder within one increment when achieved speed rises with the command.
     """
     increment = trial.config.increments[name]
-    stride = 4
+    stride = FAST_STRIDE
     best, best_k, k = 0.0, 0, 0
     while k + stride <= trial.config.max_steps_per_direction:
         record = _record(trial, name, (k + stride) * increment)
