@@ -79,8 +79,11 @@ def _cmd_robots(args: argparse.Namespace) -> int:
         print(json.dumps(rows, indent=2))
         return 0
     table = Table(title="qwalk robots")
-    for column in ("name", "team", "height [m]", "mass [kg]", "DoF", "source"):
-        table.add_column(column)
+    for column in ("name", "team", "height/m", "mass/kg", "DoF"):
+        table.add_column(column, no_wrap=True)
+    table.add_column(
+        "source (--json for all of it)", no_wrap=True, overflow="ellipsis", max_width=60
+    )
     for row in rows:
         if "error" in row:
             table.add_row(row["name"], f"[red]{row['error']}[/red]", "", "", "", "")
