@@ -12,8 +12,17 @@ import pytest
 from qwalk.controller import WalkController
 from qwalk.engine import WalkEngine, WalkState
 from qwalk.envs.quintic_walk import QuinticWalkEnv
-from qwalk.errors import ParameterError
-from qwalk.push import PUSH_DURATION, push_benchmark
+from qwalk.errors import ParameterError, QwalkError
+from qwalk.push import (
+    FIELD_EXTENT,
+    FIELD_RESOLUTION,
+    FLAT_START,
+    PUSH_DURATION,
+    grass_heightfield,
+    push_benchmark,
+    rough_ground_benchmark,
+    tune_pid,
+)
 from qwalk.robots import load_robot
 from qwalk.stabilizer import (
     PID,
@@ -324,7 +333,7 @@ def test_phase_reset_shortens_a_step_that_lands_early(wolfgang) -> None:
 
 
 def test_stability_stop_pauses_on_a_strong_push_and_walks_on(wolfgang) -> None:
-    config = StabilizerConfig()
+    config = StabilizerConfig().replace({"stability_stop.active": True})
     env = QuinticWalkEnv(wolfgang)
     controller = WalkController(wolfgang, control_dt=env.dt, stabilizer=config)
     obs, info = env.reset(seed=0, options={"command": (0.2, 0.0, 0.0)})
@@ -353,3 +362,25 @@ def test_stabilization_survives_larger_sideways_pushes(wolfgang) -> None:
     result = push_benchmark(wolfgang, trials=2, directions=("side",), resolution=0.2)
     side = result["impulse"]["side"]
     assert side["on"] > side["off"] > 0.0
+
+
+def test_grass_heightfield_is_seeded_and_starts_flat() -> None:
+    first, again, other = grass_heightfield(0), grass_heightfield(0), grass_heightfield(1)
+    np.testing.assert_array_equal(first, again)
+    assert not np.array_equal(first, other)
+    assert first.min() >= 0.0 and first.max() == pytest.approx(1.0)
+    (x0, _), _ = FIELD_EXTENT
+    columns_at_start = int((FLAT_START[0] - x0) / FIELD_RESOLUTION)
+    assert np.all(first[:, :columns_at_start] == 0.0)
+
+
+def test_rough_ground_and_pid_tuning_run(wolfgang) -> None:
+    rough = rough_ground_benchmark(wolfgang, trials=1, seconds=2.0, resolution=0.01)
+    assert set(rough["bump_height"]) == {"off", "on"}
+    assert all(height > 0.0 for height in rough["bump_height"].values())
+    tuned = tune_pid(wolfgang, p_values=(0.1,), d_values=(0.01,), trials=1, resolution=0.5)
+    assert set(tuned["best"]) == {"pitch", "roll"}
+    config = StabilizerConfig.from_dict(tuned["config"])
+    assert (config.pid.pitch.p, config.pid.roll.d) == (0.1, 0.01)
+    with pytest.raises(QwalkError, match="unknown PID mode 'sideways'"):
+        tune_pid(wolfgang, mode="sideways")

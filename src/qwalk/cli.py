@@ -237,6 +237,11 @@ def _cmd_export(args: argparse.Namespace) -> int:
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
+    if args.table:
+        from qwalk.baseline import velocity_table
+
+        print(velocity_table())
+        return 0
     from qwalk.bench import run_bench
 
     report = run_bench(sections=args.section, robot=args.robot)
@@ -248,6 +253,38 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     from qwalk.report import bench_table
 
     Console().print(bench_table(report))
+    return 0
+
+
+# --- baselines -------------------------------------------------------------------------------
+
+
+def _cmd_baseline(args: argparse.Namespace) -> int:
+    from qwalk.baseline import write_baseline
+
+    storage = args.storage or f"journal:///studies/{args.robot}/recipe.log"
+    out = Path(args.out or f"studies/{args.robot}")
+    summary = write_baseline(args.robot, args.study or f"{args.robot}-recipe", storage, out)
+    print(f"wrote {out}: trial {summary.best_trial}, speeds {summary.max_speeds}")
+    return 0
+
+
+def _cmd_guard(args: argparse.Namespace) -> int:
+    from qwalk.baseline import GUARD_RATIO, committed_baselines, guard
+
+    failed = 0
+    for folder in committed_baselines(Path(args.studies)):
+        for result in guard(folder):
+            verdict = "ok" if result.passed else "FAIL"
+            failed += not result.passed
+            print(
+                f"{verdict:4} {result.robot:10} {result.direction:9} "
+                f"{result.achieved:.3f} of recorded {result.recorded:.3f} "
+                f"(needs {GUARD_RATIO:.0%})"
+            )
+    if failed:
+        print(f"qwalk: {failed} direction(s) below their recorded baseline", file=sys.stderr)
+        return EXIT_RUN_FAILED
     return 0
 
 
@@ -330,9 +367,27 @@ def _build_parser() -> argparse.ArgumentParser:
 
     bench = commands.add_parser("bench", help="performance figures")
     _add_robot(bench)
-    bench.add_argument("--section", action="append", help="engine, loop, trial (default: all)")
+    bench.add_argument(
+        "--section", action="append", help="engine, loop, trial, recipe (default: all)"
+    )
+    bench.add_argument(
+        "--table", action="store_true", help="markdown table of every committed baseline"
+    )
     _add_json(bench)
     bench.set_defaults(run=_cmd_bench)
+
+    baseline = commands.add_parser("baseline", help="write studies/ROBOT/ from a finished study")
+    _add_robot(baseline)
+    baseline.add_argument("--study", help="study name (default ROBOT-recipe)")
+    baseline.add_argument("--storage", help="default journal:///studies/ROBOT/recipe.log")
+    baseline.add_argument("--out", help="folder (default studies/ROBOT)")
+    baseline.set_defaults(run=_cmd_baseline)
+
+    check = commands.add_parser(
+        "guard", help="check the committed baselines still walk as recorded"
+    )
+    check.add_argument("--studies", default="studies", help="folder of the baselines")
+    check.set_defaults(run=_cmd_guard)
     return parser
 
 

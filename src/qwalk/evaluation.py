@@ -142,7 +142,7 @@ def scalarize(max_speeds: dict[str, float]) -> float:
     return sum(SCALARIZATION_WEIGHTS[name] * max_speeds[name] for name in DIRECTIONS)
 
 
-class _Trial:
+class TrialRunner:
     """The simulation of one parameter set: one env and one controller, reused for every run."""
 
     def __init__(self, robot: Robot, params: WalkParams, config: ProtocolConfig, seed: int) -> None:
@@ -277,7 +277,8 @@ def _rotation_z(yaw: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-def _record(trial: _Trial, name: str, speed: float) -> RunRecord:
+def measure_run(trial: TrialRunner, name: str, speed: float) -> RunRecord:
+    """One run of direction ``name`` at ``speed``; a simulation error is a fall, never raised."""
     unit = DIRECTIONS[name]
     command = tuple(speed * u for u in unit)
     try:
@@ -307,12 +308,12 @@ def _record(trial: _Trial, name: str, speed: float) -> RunRecord:
     )
 
 
-def _ladder_paper(trial: _Trial, name: str, runs: list[RunRecord]) -> float:
+def _ladder_paper(trial: TrialRunner, name: str, runs: list[RunRecord]) -> float:
     """The reference's linear ladder: k = 1, 2, ... increments until a fall or no speed gain."""
     increment = trial.config.increments[name]
     best = 0.0
     for k in range(1, trial.config.max_steps_per_direction + 1):
-        record = _record(trial, name, k * increment)
+        record = measure_run(trial, name, k * increment)
         runs.append(record)
         if record.fell:
             trial.reinitialise()
@@ -324,7 +325,7 @@ def _ladder_paper(trial: _Trial, name: str, runs: list[RunRecord]) -> float:
     return best
 
 
-def _ladder_fast(trial: _Trial, name: str, runs: list[RunRecord]) -> float:
+def _ladder_fast(trial: TrialRunner, name: str, runs: list[RunRecord]) -> float:
     """Coarse-to-fine: climb in strides of FAST_STRIDE increments, then refine the last stride.
 
     The refinement replays the paper's stopping rule inside the stride, so the result agrees with
@@ -334,7 +335,7 @@ def _ladder_fast(trial: _Trial, name: str, runs: list[RunRecord]) -> float:
     stride = FAST_STRIDE
     best, best_k, k = 0.0, 0, 0
     while k + stride <= trial.config.max_steps_per_direction:
-        record = _record(trial, name, (k + stride) * increment)
+        record = measure_run(trial, name, (k + stride) * increment)
         runs.append(record)
         if record.fell or record.achieved < best:
             if record.fell:
@@ -345,7 +346,7 @@ def _ladder_fast(trial: _Trial, name: str, runs: list[RunRecord]) -> float:
         best, best_k, k = record.achieved, k + stride, k + stride
         trial.reset_pose()
     for fine in range(best_k + 1, best_k + stride):
-        record = _record(trial, name, fine * increment)
+        record = measure_run(trial, name, fine * increment)
         runs.append(record)
         if record.fell:
             trial.reinitialise()
@@ -357,7 +358,7 @@ def _ladder_fast(trial: _Trial, name: str, runs: list[RunRecord]) -> float:
     return best
 
 
-_LADDERS: dict[str, Callable[[_Trial, str, list[RunRecord]], float]] = {
+_LADDERS: dict[str, Callable[[TrialRunner, str, list[RunRecord]], float]] = {
     "paper": _ladder_paper,
     "fast": _ladder_fast,
 }
@@ -378,12 +379,12 @@ def evaluate(
     robot = load_robot(robot) if isinstance(robot, str) else robot
     config = config or ProtocolConfig()
     start = time.perf_counter()
-    trial = _Trial(robot, params, config, seed)
+    trial = TrialRunner(robot, params, config, seed)
     runs: list[RunRecord] = []
     max_speeds = dict.fromkeys(DIRECTIONS, 0.0)
     try:
         trial.reinitialise()
-        standing = _record(trial, "forward", 0.0)
+        standing = measure_run(trial, "forward", 0.0)
         standing = RunRecord(**{**asdict(standing), "direction": "standing"})
         runs.append(standing)
         if not standing.fell:

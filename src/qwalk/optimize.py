@@ -244,6 +244,7 @@ def create_study(config: StudyConfig, *, worker: int = 0) -> Study:
         )
     if worker == 0:
         study.set_user_attr("robot", config.robot)
+        study.set_user_attr("sampler", config.sampler)
         if config.multi_objective:
             study.set_metric_names(list(DIRECTIONS))
     return study

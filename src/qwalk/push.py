@@ -42,6 +42,7 @@ from qwalk.terrain import GRASS, Terrain, add_to_spec
 
 __all__ = [
     "AXIS_DIRECTIONS",
+    "GAIN_GRIDS",
     "PUSH_DIRECTIONS",
     "grass_heightfield",
     "make_heightfield_model",
@@ -453,6 +454,13 @@ def rough_ground_benchmark(
 
 AXIS_DIRECTIONS: dict[str, tuple[str, ...]] = {"pitch": ("front", "back"), "roll": ("side",)}
 """The push directions that score the gains of each PID axis in :func:`tune_pid`."""
+GAIN_GRIDS: dict[str, tuple[tuple[float, ...], tuple[float, ...]]] = {
+    "translation": ((0.0, 0.05, 0.1, 0.2), (0.0, 0.005, 0.01, 0.02)),
+    "orientation": ((0.0, 0.25, 0.5, 1.0), (0.0, 0.025, 0.05, 0.1)),
+}
+"""Default (P values, D values) of :func:`tune_pid` per mode [m/rad, m·s/rad or rad/rad, s]."""
+ORIENTATION_OUTPUT_LIMIT = 0.3
+"""Output limit of :func:`tune_pid` in orientation mode without a ``base`` config [rad]."""
 
 
 def tune_pid(
@@ -461,8 +469,8 @@ def tune_pid(
     params: WalkParams | None = None,
     base: StabilizerConfig | None = None,
     mode: str = "translation",
-    p_values: Sequence[float] = (0.0, 0.05, 0.1, 0.2),
-    d_values: Sequence[float] = (0.0, 0.005, 0.01, 0.02),
+    p_values: Sequence[float] | None = None,
+    d_values: Sequence[float] | None = None,
     trials: int = 3,
     seed: int = 100,
     resolution: float = 0.15,
@@ -475,15 +483,23 @@ def tune_pid(
     trials; then the roll gains likewise from the side, with the best pitch gains in place. The
     seeds start at ``seed``, apart from the benchmark's, so that the benchmark is not tuned on its
     own trials. The other parts of ``base`` (phase reset, stability stop, I gains, output limit)
-    stay as they are.
+    stay as they are. ``p_values`` and ``d_values`` default to :data:`GAIN_GRIDS` of the mode.
 
     Returns:
         ``{"mode", "grid": {axis: [{"p", "d", "score", "impulse": {direction: N·s}}]},
         "best": {axis: {"p", "d", "score"}}, "config": the tuned StabilizerConfig as a dict,
         "wall_seconds"}``.
     """
+    if mode not in GAIN_GRIDS:
+        raise QwalkError(f"unknown PID mode {mode!r}; valid: {list(GAIN_GRIDS)}")
+    if trials < 1:
+        raise QwalkError(f"need trials >= 1, got {trials}")
+    p_values = GAIN_GRIDS[mode][0] if p_values is None else tuple(p_values)
+    d_values = GAIN_GRIDS[mode][1] if d_values is None else tuple(d_values)
     robot = _robot(robot)
     config = (base or StabilizerConfig()).replace({"pid.active": True, "pid.mode": mode})
+    if mode == "orientation" and base is None:
+        config = config.replace({"pid.output_limit": ORIENTATION_OUTPUT_LIMIT})
     start = time.perf_counter()
     grids: dict[str, list[dict[str, Any]]] = {}
     best: dict[str, dict[str, float]] = {}

@@ -35,7 +35,7 @@ Differences from the reference, all deliberate:
 - The hooks act on the next tick: the method sees the output of this tick's engine update.
 
 The configuration is :class:`StabilizerConfig`; its defaults were tuned on Wolfgang in simulation
-(``qwalk.push.tune_pid`` and the push benchmark); every default states its reason.
+(``qwalk.push.tune_pid`` and ``qwalk.push.push_benchmark``); every default states its reason.
 """
 
 from __future__ import annotations
@@ -261,20 +261,28 @@ class PIDConfig:
     Attributes:
         active: apply the PID correction at all.
         mode: ``"translation"`` (default; the current reference and the Bit-Bots maintainers'
-            choice, "works pretty well", and on Wolfgang in MuJoCo it survived larger pushes
-            than orientation mode) or ``"orientation"`` (the paper era).
-        pitch: gains of the pitch controller. Default P 0.1 m/rad, D 0.01 m·s/rad: tuned on
-            Wolfgang in simulation (``tune_pid``; the reference's P 0.0035 / D 0.004 are tuned
-            for the real robot's noisy IMU and move the trunk by a few millimetres only).
-        roll: gains of the roll controller; default as pitch (the reference's are 0).
+            choice, "works pretty well"; on Wolfgang in MuJoCo its best gains survived
+            larger pushes from the front than the best orientation gains, 2.7-3.1 against
+            2.0 N·s in the ``tune_pid`` grid) or ``"orientation"`` (the paper era).
+        pitch: gains of the pitch controller. Default P 0.1 m/rad, D 0.01 m·s/rad, I 0: the
+            ``tune_pid`` grid on Wolfgang (seeds 100-102, apart from the benchmark's) put P 0.2
+            on top by 5 % but P 0.1 is as good from the back and keeps twice the margin to the
+            instability of D ≥ 0.02, where the walk rocks itself over with no push at all.
+            (The reference's P 0.0035 / D 0.004 move the trunk by millimetres only.) No I
+            term: a push is over before an integral could build up, and the goal pitch
+            differs from the measured one by a steady 0.05 rad that an integral would chase.
+        roll: gains of the roll controller. Default P 0.1 m/rad, D 0.02 m·s/rad: the best of
+            the roll grid (2.95 N·s from the side, against 1.6 without the PID); a higher P
+            without more D makes things worse (P 0.2, D 0.01: 1.0 N·s). The reference's are
+            0.
         output_limit: bound of each output [m in translation mode, rad in orientation mode];
-            default 0.04: a quarter of Wolfgang's foot width, the IK stays reachable.
+            default 0.04 m: well inside the reach of the IK; 0.1 m survived no larger pushes.
     """
 
     active: bool = True
     mode: str = "translation"
     pitch: PIDGains = field(default_factory=lambda: PIDGains(p=0.1, d=0.01))
-    roll: PIDGains = field(default_factory=lambda: PIDGains(p=0.1, d=0.01))
+    roll: PIDGains = field(default_factory=lambda: PIDGains(p=0.1, d=0.02))
     output_limit: float = 0.04
 
     def __post_init__(self) -> None:
@@ -339,7 +347,10 @@ class PhaseResetConfig:
         imu: filtered lateral acceleration [m/s²]. Default off, 1.4 m/s², τ 0.1 s, after 90 %
             (reference sim): with the pressure cells there is no need for it.
         max_rest: longest time a step may wait for contact under phase rest [s] (0: forever,
-            as the reference). Default 0.25 s, about a half step of Wolfgang.
+            as the reference). Default 0.05 s (6 ticks at 125 Hz): longer waits survived no
+            larger pushes, and where the pressure cells miss a contact (MuJoCo's touch sensors
+            only see contacts inside their corner sites, so on a height field most of the load
+            goes unseen) each step would otherwise stand still for the whole wait.
     """
 
     pressure: ResetSource = field(
@@ -351,7 +362,7 @@ class PhaseResetConfig:
     imu: ImuResetSource = field(
         default_factory=lambda: ImuResetSource(active=False, threshold=1.4, min_phase=0.9, tau=0.1)
     )
-    max_rest: float = 0.25
+    max_rest: float = 0.05
 
     def __post_init__(self) -> None:
         _nested(self, "pressure", ResetSource)
@@ -370,7 +381,11 @@ class StabilityStopConfig:
     """Pause the walk in double support when the trunk tips or turns too fast.
 
     Attributes:
-        active: default on.
+        active: default off, as in every shipped configuration of the reference. On Wolfgang
+            in MuJoCo (with the default PID and phase reset, 5 trials) it raises the survived
+            push from the front from 2.2 to 2.9 N·s but lowers it from the back from 2.2 to
+            2.0 N·s: a robot pushed forward needs to keep stepping, and standing still in
+            double support does not catch it.
         roll_limit: |roll| of the IMU (RPY) [rad]; default 0.4 (reference).
         pitch_limit: |pitch − goal pitch| [rad]; default 0.19 (reference).
         roll_rate_limit: |ω_x| of the gyro [rad/s]; default 5.7 (reference; a normal Wolfgang
@@ -382,7 +397,7 @@ class StabilityStopConfig:
             (about 0.5 s in simulation) without standing for the reference's 3 s.
     """
 
-    active: bool = True
+    active: bool = False
     roll_limit: float = 0.4
     pitch_limit: float = 0.19
     roll_rate_limit: float = 5.7
@@ -410,15 +425,15 @@ class StabilizerConfig:
           active: true
           mode: translation          # or orientation
           pitch: {p: 0.1, i: 0.0, d: 0.01, i_clamp: 0.0, antiwindup: true}
-          roll: {p: 0.1, i: 0.0, d: 0.01, i_clamp: 0.0, antiwindup: true}
+          roll: {p: 0.1, i: 0.0, d: 0.02, i_clamp: 0.0, antiwindup: true}
           output_limit: 0.04
         phase_reset:
           pressure: {active: true, threshold: 10.0, min_phase: 0.6}
           effort: {active: false, threshold: 30.0, min_phase: 0.6}
           imu: {active: false, threshold: 1.4, min_phase: 0.9, tau: 0.1}
-          max_rest: 0.25
+          max_rest: 0.05
         stability_stop:
-          active: true
+          active: false
           roll_limit: 0.4
           pitch_limit: 0.19
           roll_rate_limit: 5.7
@@ -652,7 +667,7 @@ class Stabilizer:
         last_error: (pitch, roll) fused-angle error ``goal − measured`` of the last tick [rad].
         last_correction: (pitch, roll) PID outputs of the last tick [m or rad].
         resets: number of phase resets fired since :meth:`reset`.
-        pauses: number of pauses requested since :meth:`reset`.
+        pauses: number of ticks since :meth:`reset` on which a pause was requested.
     """
 
     def __init__(self, config: StabilizerConfig, robot: Robot) -> None:

@@ -1,0 +1,59 @@
+"""Committed baselines: the files written from a study, the CI guard, and the velocity table."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from qwalk.baseline import Summary, committed_baselines, guard, velocity_table, write_baseline
+from qwalk.cli import main
+from qwalk.params import WalkParams
+from qwalk.robots import load_robot
+
+
+@pytest.fixture(scope="module")
+def baseline(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    root = tmp_path_factory.mktemp("studies")
+    url = f"journal:///{root}/study.log"
+    defaults = root / "defaults.yaml"
+    load_robot("wolfgang").default_params.to_yaml(defaults)
+    argv = ["optimize", "--robot", "wolfgang", "--storage", url, "--study", "tiny"]
+    assert main([*argv, "--sampler", "motpe", "--trials", "2", "--enqueue", str(defaults)]) == 0
+    write_baseline("wolfgang", "tiny", url, root / "wolfgang")
+    return root
+
+
+def test_a_baseline_folder_has_every_file(baseline: Path) -> None:
+    folder = baseline / "wolfgang"
+    for name in ("best.yaml", "summary.yaml", "pareto.csv", "pareto.png", "history.png"):
+        assert (folder / name).stat().st_size > 0, name
+    summary = Summary.from_yaml(folder / "summary.yaml")
+    assert summary.trials_complete == 2
+    assert summary.sampler == "motpe"
+    assert summary.max_speeds["forward"] > 0.3, "the enqueued hand-tuned walk is the best"
+    WalkParams.from_yaml(folder / "best.yaml")
+    assert committed_baselines(baseline) == [folder]
+
+
+def test_the_guard_reproduces_the_record_and_catches_a_regression(baseline: Path) -> None:
+    folder = baseline / "wolfgang"
+    results = guard(folder)
+    assert all(result.passed for result in results)
+    recorded = Summary.from_yaml(folder / "summary.yaml").max_speeds
+    assert {r.direction: r.achieved for r in results} == pytest.approx(recorded, abs=1e-4)
+
+    summary = yaml.safe_load((folder / "summary.yaml").read_text())
+    summary["max_speeds"]["sideward"] *= 2.0
+    inflated = baseline / "inflated" / "wolfgang"
+    inflated.mkdir(parents=True)
+    (inflated / "summary.yaml").write_text(yaml.safe_dump(summary))
+    (inflated / "best.yaml").write_text((folder / "best.yaml").read_text())
+    assert main(["guard", "--studies", str(inflated.parent)]) == 1
+
+
+def test_velocity_table_shows_ours_beside_the_paper(baseline: Path) -> None:
+    table = velocity_table(baseline)
+    row = next(line for line in table.splitlines() if line.startswith("| wolfgang"))
+    assert "Hamburg Bit-Bots" in row and "(0.48)" in row and "(1.89)" in row
