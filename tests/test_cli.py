@@ -112,3 +112,14 @@ def test_plot_writes_a_png(capsys: pytest.CaptureFixture[str], tmp_path: Path) -
     out = tmp_path / "traj.png"
     assert main(["plot", "--cmd", "0.2", "0", "0", "--seconds", "2", "--out", str(out)]) == 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_bad_stabilizer_setting(capsys: pytest.CaptureFixture[str]) -> None:
+    line = _one_line_error(capsys, ["walk", "--seconds", "1", "--stabilizer-set", "bogus=1"])
+    assert "unknown stabilizer config key 'bogus'" in line
+
+
+def test_walk_with_the_stabilizer_on(capsys: pytest.CaptureFixture[str]) -> None:
+    argv = ["walk", "--seconds", "4", "--stabilizer-set", "pid.mode=orientation", "--json"]
+    assert main(argv) == 0
+    assert json.loads(capsys.readouterr().out)["fell"] is False

@@ -38,6 +38,25 @@ def _add_json(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
+def _add_stabilizer(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--stabilizer", metavar="YAML", help="stabilizer config (default: open loop)"
+    )
+    parser.add_argument(
+        "--stabilizer-set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="change one stabilizer setting, e.g. pid.mode=orientation (repeatable)",
+    )
+
+
+def _stabilizer(args: argparse.Namespace):  # type: ignore[no-untyped-def]
+    from qwalk.stabilizer import stabilizer_config
+
+    return stabilizer_config(args.stabilizer, args.stabilizer_set)
+
+
 def _load_params(robot_name: str, params_path: str | None):  # type: ignore[no-untyped-def]
     from qwalk.params import WalkParams
     from qwalk.robots import load_robot
@@ -120,7 +139,13 @@ def _cmd_walk(args: argparse.Namespace) -> int:
 
     robot, params = _load_params(args.robot, args.params)
     report = run_walk(
-        robot, params, tuple(args.cmd), args.seconds, video=args.video, seed=args.seed
+        robot,
+        params,
+        tuple(args.cmd),
+        args.seconds,
+        video=args.video,
+        seed=args.seed,
+        stabilizer=_stabilizer(args),
     )
     if args.json:
         print(json.dumps(report.to_dict(), indent=2))
@@ -137,7 +162,9 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     from qwalk.report import evaluation_table
 
     robot, params = _load_params(args.robot, args.params)
-    result = evaluate(robot, params, protocol=args.protocol, seed=args.seed)
+    result = evaluate(
+        robot, params, protocol=args.protocol, seed=args.seed, stabilizer=_stabilizer(args)
+    )
     if args.json:
         print(json.dumps(result.to_dict(), indent=2))
         return 0
@@ -242,6 +269,8 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
         print(velocity_table())
         return 0
+    if args.push:
+        return _bench_push(args)
     from qwalk.bench import run_bench
 
     report = run_bench(sections=args.section, robot=args.robot)
@@ -253,6 +282,52 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     from qwalk.report import bench_table
 
     Console().print(bench_table(report))
+    return 0
+
+
+def _bench_push(args: argparse.Namespace) -> int:
+    from rich.console import Console
+
+    from qwalk.push import push_benchmark, push_table, rough_ground_benchmark, rough_ground_table
+
+    def progress(message: str) -> None:
+        print(message, file=sys.stderr)
+
+    stabilizer = _stabilizer(args)
+    push = push_benchmark(
+        args.robot, stabilizer=stabilizer, trials=args.trials, on_progress=progress
+    )
+    rough = rough_ground_benchmark(
+        args.robot, stabilizer=stabilizer, trials=args.rough_trials, on_progress=progress
+    )
+    if args.json:
+        print(json.dumps({"push": push, "rough_ground": rough}, indent=2))
+        return 0
+    console = Console()
+    console.print(push_table(push))
+    console.print(rough_ground_table(rough))
+    return 0
+
+
+def _cmd_tune_pid(args: argparse.Namespace) -> int:
+    from qwalk.push import tune_pid
+    from qwalk.stabilizer import StabilizerConfig
+
+    robot, params = _load_params(args.robot, args.params)
+    result = tune_pid(
+        robot,
+        params=params,
+        base=_stabilizer(args),
+        mode=args.mode,
+        p_values=args.p,
+        d_values=args.d,
+        trials=args.trials,
+        seed=args.seed,
+        on_progress=lambda message: print(message, file=sys.stderr),
+    )
+    if args.out:
+        StabilizerConfig.from_dict(result["config"]).to_yaml(args.out)
+    print(json.dumps(result, indent=2) if args.json else f"tuned gains: {result['config']['pid']}")
     return 0
 
 
@@ -319,6 +394,7 @@ def _build_parser() -> argparse.ArgumentParser:
     walk.add_argument("--seconds", type=float, default=10.0)
     walk.add_argument("--video", help="write an MP4 of the walk here")
     walk.add_argument("--seed", type=int, default=0)
+    _add_stabilizer(walk)
     _add_json(walk)
     walk.set_defaults(run=_cmd_walk)
 
@@ -329,6 +405,7 @@ def _build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--params", help="WalkParams YAML (default: the robot's defaults)")
     evaluate.add_argument("--protocol", choices=("paper", "fast"), default="paper")
     evaluate.add_argument("--seed", type=int, default=0)
+    _add_stabilizer(evaluate)
     _add_json(evaluate)
     evaluate.set_defaults(run=_cmd_evaluate)
 
@@ -373,8 +450,27 @@ def _build_parser() -> argparse.ArgumentParser:
     bench.add_argument(
         "--table", action="store_true", help="markdown table of every committed baseline"
     )
+    bench.add_argument(
+        "--push", action="store_true", help="push recovery and rough ground, stabilizer off and on"
+    )
+    bench.add_argument("--trials", type=int, default=20, help="seeded trials per push direction")
+    bench.add_argument("--rough-trials", type=int, default=3, help="height fields (--push)")
+    _add_stabilizer(bench)
     _add_json(bench)
     bench.set_defaults(run=_cmd_bench)
+
+    tune = commands.add_parser("tune-pid", help="grid-search the stabilizer's PID gains by pushes")
+    _add_robot(tune)
+    tune.add_argument("--params", help="WalkParams YAML (default: the robot's defaults)")
+    tune.add_argument("--mode", choices=("translation", "orientation"), default="translation")
+    tune.add_argument("--p", nargs="+", type=float, help="P gains to try (default: per mode)")
+    tune.add_argument("--d", nargs="+", type=float, help="D gains to try (default: per mode)")
+    tune.add_argument("--trials", type=int, default=3)
+    tune.add_argument("--seed", type=int, default=100)
+    tune.add_argument("--out", help="write the tuned stabilizer config (YAML) here")
+    _add_stabilizer(tune)
+    _add_json(tune)
+    tune.set_defaults(run=_cmd_tune_pid)
 
     baseline = commands.add_parser("baseline", help="write studies/ROBOT/ from a finished study")
     _add_robot(baseline)

@@ -27,6 +27,7 @@ from qwalk.controller import WalkController
 from qwalk.envs.quintic_walk import QuinticWalkEnv
 from qwalk.params import WalkParams
 from qwalk.robots import Robot, load_robot
+from qwalk.stabilizer import StabilizerConfig
 
 DIRECTIONS: dict[str, tuple[float, float, float]] = {
     "forward": (1.0, 0.0, 0.0),
@@ -145,12 +146,21 @@ def scalarize(max_speeds: dict[str, float]) -> float:
 class TrialRunner:
     """The simulation of one parameter set: one env and one controller, reused for every run."""
 
-    def __init__(self, robot: Robot, params: WalkParams, config: ProtocolConfig, seed: int) -> None:
+    def __init__(
+        self,
+        robot: Robot,
+        params: WalkParams,
+        config: ProtocolConfig,
+        seed: int,
+        stabilizer: StabilizerConfig | None = None,
+    ) -> None:
         self.robot = robot
         self.params = params
         self.config = config
         self.env = QuinticWalkEnv(robot=robot, control_hz=config.control_hz)
-        self.controller = WalkController(robot, params, control_dt=self.env.dt)
+        self.controller = WalkController(
+            robot, params, control_dt=self.env.dt, stabilizer=stabilizer
+        )
         self.seed = seed
         self.sim_seconds = 0.0
         self._gravity = self.env.model.opt.gravity.copy()
@@ -189,7 +199,8 @@ class TrialRunner:
 
         The loop talks to MuJoCo directly instead of through ``env.step``: the open-loop
         controller needs only the command, and building observations and infos every tick would
-        cost as much as the controller itself. Falls are judged from the trunk's free joint.
+        cost as much as the controller itself (only a stabilizer reads the sensors, so only then
+        is the observation built). Falls are judged from the trunk's free joint.
         """
         env, config = self.env, self.config
         model, data, root = env.model, env.data, self._root
@@ -204,12 +215,15 @@ class TrialRunner:
         start_yaw = last_yaw = _yaw(data.qpos[root + 3 : root + 7])
         yaw_total = 0.0
         substeps = env.n_substeps
+        closed_loop = self.controller.stabilizer is not None
         tick = 0
         for duration, fraction in schedule:
             observation = {"command": tuple(fraction * c for c in command)}
             if fraction == 0.0:
                 self.controller.stop = True
             for _ in range(round(duration / env.dt)):
+                if closed_loop:
+                    observation = {**env.observation(), "command": observation["command"]}
                 data.ctrl[:] = self.controller.act(observation)
                 mujoco.mj_step(model, data, nstep=substeps)
                 tick += 1
@@ -372,14 +386,18 @@ def evaluate(
     config: ProtocolConfig | None = None,
     seed: int = 0,
     directions: tuple[str, ...] = tuple(DIRECTIONS),
+    stabilizer: StabilizerConfig | None = None,
 ) -> EvaluationResult:
-    """Run the trial protocol for one parameter set; the same inputs give the same numbers."""
+    """Run the trial protocol for one parameter set; the same inputs give the same numbers.
+
+    The optimizer runs it open loop (``stabilizer=None``), as the paper did.
+    """
     if protocol not in _LADDERS:
         raise ValueError(f"unknown protocol {protocol!r}; choose one of {', '.join(PROTOCOLS)}")
     robot = load_robot(robot) if isinstance(robot, str) else robot
     config = config or ProtocolConfig()
     start = time.perf_counter()
-    trial = TrialRunner(robot, params, config, seed)
+    trial = TrialRunner(robot, params, config, seed, stabilizer)
     runs: list[RunRecord] = []
     max_speeds = dict.fromkeys(DIRECTIONS, 0.0)
     try:
