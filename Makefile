@@ -25,6 +25,7 @@ lint: $(STAMP)
 # The main job on the embedded default (Wolfgang, SQLite in studies/): a short study seeded with
 # the hand-tuned walk, its best trial exported, and that parameter set run through the protocol.
 demo: $(STAMP)
+	mkdir -p studies
 	$(BIN)/qwalk plot --robot wolfgang --cmd 0.2 0 0 --seconds 3 --out studies/demo_trajectory.png
 	$(BIN)/qwalk optimize --robot wolfgang --study wolfgang-demo --trials 30 --jobs 2 --enqueue default
 	$(BIN)/qwalk export --robot wolfgang --study wolfgang-demo --out studies/demo_best.yaml

@@ -147,15 +147,16 @@ def _open_rdb(url: str, *, heartbeat_interval: float, grace_period: float) -> RD
             )
         except ImportError as error:
             raise QwalkError(f"storage {url!r} needs a database driver: {error}") from error
-        except sqlalchemy.exc.IntegrityError:
-            # Workers started together on a new database race to create its schema.
-            if attempt == STORAGE_ATTEMPTS:
-                raise
+        except (sqlalchemy.exc.IntegrityError, sqlalchemy.exc.ProgrammingError) as error:
+            # Workers started together on a new database race to create its schema: the loser
+            # sees a duplicate key or a duplicate table, and finds the schema there next time.
+            failure = error
             time.sleep(STORAGE_RETRY_SECONDS * attempt)
         except sqlalchemy.exc.SQLAlchemyError as error:
             message = str(error).splitlines()[0]
             raise QwalkError(f"cannot open storage {url!r}: {message}") from error
-    raise AssertionError("unreachable")
+    message = str(failure).splitlines()[0]
+    raise QwalkError(f"cannot open storage {url!r}: {message}") from failure
 
 
 def make_sampler(config: StudyConfig, *, worker: int = 0) -> BaseSampler:
