@@ -57,3 +57,15 @@ def test_velocity_table_shows_ours_beside_the_paper(baseline: Path) -> None:
     table = velocity_table(baseline)
     row = next(line for line in table.splitlines() if line.startswith("| wolfgang"))
     assert "Hamburg Bit-Bots" in row and "(0.48)" in row and "(1.89)" in row
+
+
+def test_sampler_comparison_resumes_and_tabulates(tmp_path: Path) -> None:
+    from qwalk.baseline import compare_samplers
+
+    runs = (("cmaes", 2), ("random", 3))
+    table = compare_samplers("wolfgang", tmp_path, runs=runs, jobs=1)
+    rows = [line.split("|")[1:4] for line in table.splitlines()[2:]]
+    assert [(r[0].strip(), int(r[1])) for r in rows] == [("cmaes", 2), ("random", 3)]
+    logs = sorted(path.name for path in tmp_path.glob("*.log"))
+    assert logs == ["wolfgang-cmaes-2.log", "wolfgang-random-3.log"]
+    assert compare_samplers("wolfgang", tmp_path, runs=runs, jobs=1) == table, "nothing re-run"

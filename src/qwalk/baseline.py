@@ -207,3 +207,62 @@ def velocity_table(root: Path = STUDIES) -> str:
         "¹ The paper's OP3 had 1000 N·m motors; the Menagerie OP3 here has realistic 5 N·m servos.",
     ]
     return "\n".join(lines)
+
+
+SAMPLER_COMPARISON = (
+    ("motpe", 200),
+    ("mmotpe", 200),
+    ("tpe", 200),
+    ("mtpe", 200),
+    ("cmaes", 200),
+    ("nsga2", 200),
+    ("random", 200),
+    ("random", 2000),
+)
+"""The paper's Table 1 budget: every sampler at 200 trials, and random also at 2000."""
+
+
+def compare_samplers(
+    robot: str,
+    folder: Path,
+    *,
+    runs: tuple[tuple[str, int], ...] = SAMPLER_COMPARISON,
+    jobs: int = 2,
+    seed: int = 0,
+) -> str:
+    """One study per (sampler, budget) in ``folder``; markdown of the best f and wall time.
+
+    Each study lives in its own journal file, so an interrupted comparison resumes where it
+    stopped: a study that already holds its budget is only read.
+    """
+    from qwalk.optimize import StudyConfig, create_study, optimize, snapshot
+
+    folder.mkdir(parents=True, exist_ok=True)
+    lines = [
+        f"| sampler | trials | best f | wall time [min] ({robot}, {jobs} workers) |",
+        "|---|---|---|---|",
+    ]
+    for sampler, budget in runs:
+        name = f"{robot}-{sampler}-{budget}"
+        config = StudyConfig(
+            robot=robot,
+            sampler=sampler,
+            storage=f"journal:///{folder / name}.log",
+            study_name=name,
+            trials=budget,
+            jobs=jobs,
+            seed=seed,
+        )
+        done = snapshot(create_study(config)).finished
+        if done < budget:
+            optimize(StudyConfig(**{**asdict(config), "trials": budget - done}))
+        study = create_study(config)
+        final = snapshot(study)
+        trials = study.get_trials(deepcopy=False)
+        starts = [t.datetime_start for t in trials if t.datetime_start]
+        ends = [t.datetime_complete for t in trials if t.datetime_complete]
+        minutes = (max(ends) - min(starts)).total_seconds() / 60.0 if ends else 0.0
+        lines.append(
+            f"| {sampler} | {final.finished} | {final.best_scalarized:.3f} | {minutes:.1f} |"
+        )
+    return "\n".join(lines)

@@ -363,6 +363,19 @@ def _cmd_guard(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_compare_samplers(args: argparse.Namespace) -> int:
+    from qwalk.baseline import SAMPLER_COMPARISON, compare_samplers
+
+    runs = SAMPLER_COMPARISON
+    if args.trials:
+        runs = tuple((sampler, args.trials) for sampler, _ in dict(SAMPLER_COMPARISON).items())
+    table = compare_samplers(args.robot, Path(args.folder), runs=runs, jobs=args.jobs)
+    if args.out:
+        Path(args.out).write_text(table + "\n")
+    print(table)
+    return 0
+
+
 # --- parser -----------------------------------------------------------------------------------
 
 
@@ -478,6 +491,18 @@ def _build_parser() -> argparse.ArgumentParser:
     baseline.add_argument("--storage", help="default journal:///studies/ROBOT/recipe.log")
     baseline.add_argument("--out", help="folder (default studies/ROBOT)")
     baseline.set_defaults(run=_cmd_baseline)
+
+    compare = commands.add_parser(
+        "compare-samplers", help="the paper's Table 1: best f per sampler at a fixed budget"
+    )
+    _add_robot(compare)
+    compare.add_argument("--folder", default="studies/wolfgang/samplers")
+    compare.add_argument("--jobs", type=int, default=2)
+    compare.add_argument(
+        "--trials", type=int, help="one budget for every sampler (default: the paper's)"
+    )
+    compare.add_argument("--out", help="write the markdown table here too")
+    compare.set_defaults(run=_cmd_compare_samplers)
 
     check = commands.add_parser(
         "guard", help="check the committed baselines still walk as recorded"
