@@ -107,7 +107,7 @@ def test_yaml_errors_name_the_file(tmp_path: Path) -> None:
     listed.write_text("- 1.0\n")
     with pytest.raises(ParameterError) as error:
         WalkParams.from_yaml(listed)
-    assert str(error.value) == f"{listed} must be a mapping name: value, got a list"
+    assert str(error.value) == f"{listed} must be a mapping, got a list"
 
     bad_value = tmp_path / "bad.yaml"
     bad_value.write_text("trunk_height: 1.5\n")

@@ -124,13 +124,21 @@ class WalkController:
         """One control tick: (nu,) joint position targets [rad] for ``observation["command"]``."""
         vx, vy, wz = (float(c) for c in observation["command"])
         start = time.perf_counter()
-        output = self.engine.update(self.control_dt, (vx, vy, wz), stop=self.stop)
+        cmd = (vx, vy, wz)
+        if self.stabilizer is not None:
+            # Footstep adaptation: the engine reads the command at half-step boundaries only.
+            cmd = self.stabilizer.adapt_command(cmd, self.engine.params)
+        output = self.engine.update(self.control_dt, cmd, stop=self.stop)
         target = output
         if self.stabilizer is not None:
             support_to_trunk = self.stabilizer.update(
                 self.engine, output, observation, self.control_dt, self._last_action
             )
-            target = dataclasses.replace(output, support_to_trunk=support_to_trunk)
+            target = dataclasses.replace(
+                output,
+                support_to_trunk=support_to_trunk,
+                support_to_flying=self.stabilizer.flying_target(output),
+            )
         trunk_to_left_sole, trunk_to_right_sole = target.trunk_to_soles()
         engine_done = time.perf_counter()
         result = self.ik.solve(trunk_to_left_sole, trunk_to_right_sole)

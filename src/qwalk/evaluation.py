@@ -322,20 +322,32 @@ def measure_run(trial: TrialRunner, name: str, speed: float) -> RunRecord:
     )
 
 
-def _ladder_paper(trial: TrialRunner, name: str, runs: list[RunRecord]) -> float:
-    """The reference's linear ladder: k = 1, 2, ... increments until a fall or no speed gain."""
+def _climb(
+    trial: TrialRunner, name: str, steps: range, runs: list[RunRecord], best: float
+) -> tuple[float, int, bool]:
+    """Run ``steps`` (multiples of the increment) in order under the paper's stopping rule.
+
+    Stops at a fall (after which the robot is re-initialised) or when the achieved speed drops
+    below the best so far; equal speed goes on. Returns (best speed, its step, whether stopped).
+    """
     increment = trial.config.increments[name]
-    best = 0.0
-    for k in range(1, trial.config.max_steps_per_direction + 1):
+    best_k = 0
+    for k in steps:
         record = measure_run(trial, name, k * increment)
         runs.append(record)
         if record.fell:
             trial.reinitialise()
-            break
+            return best, best_k, True
         if record.achieved < best:
-            break
-        best = record.achieved
+            return best, best_k, True
+        best, best_k = record.achieved, k
         trial.reset_pose()
+    return best, best_k, False
+
+
+def _ladder_paper(trial: TrialRunner, name: str, runs: list[RunRecord]) -> float:
+    """The reference's linear ladder: k = 1, 2, ... increments until a fall or no speed gain."""
+    best, _, _ = _climb(trial, name, range(1, trial.config.max_steps_per_direction + 1), runs, 0.0)
     return best
 
 
@@ -345,30 +357,13 @@ def _ladder_fast(trial: TrialRunner, name: str, runs: list[RunRecord]) -> float:
     The refinement replays the paper's stopping rule inside the stride, so the result agrees with
     the linear ladder within one increment when achieved speed rises with the command.
     """
-    increment = trial.config.increments[name]
-    stride = FAST_STRIDE
-    best, best_k, k = 0.0, 0, 0
-    while k + stride <= trial.config.max_steps_per_direction:
-        record = measure_run(trial, name, (k + stride) * increment)
-        runs.append(record)
-        if record.fell or record.achieved < best:
-            if record.fell:
-                trial.reinitialise()
-            else:
-                trial.reset_pose()
-            break
-        best, best_k, k = record.achieved, k + stride, k + stride
-        trial.reset_pose()
-    for fine in range(best_k + 1, best_k + stride):
-        record = measure_run(trial, name, fine * increment)
-        runs.append(record)
-        if record.fell:
-            trial.reinitialise()
-            break
-        if record.achieved < best:
-            break
-        best = record.achieved
-        trial.reset_pose()
+    top = trial.config.max_steps_per_direction
+    coarse = range(FAST_STRIDE, top + 1, FAST_STRIDE)
+    best, best_k, stopped = _climb(trial, name, coarse, runs, 0.0)
+    if stopped and not runs[-1].fell:
+        trial.reset_pose()  # a fall re-initialised the robot already
+    fine = range(best_k + 1, min(best_k + FAST_STRIDE, top + 1))
+    best, _, _ = _climb(trial, name, fine, runs, best)
     return best
 
 

@@ -17,9 +17,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from qwalk.errors import ParameterError
+from qwalk.yamlio import read_mapping, write_mapping
 
 __all__ = ["WalkParams"]
 
@@ -193,28 +192,9 @@ class WalkParams:
             ParameterError: the file is missing or not valid YAML (the message names the file),
                 or a name or value is invalid (see :meth:`from_dict`).
         """
-        path = Path(path)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise ParameterError(f"walk parameter file not found: {path}") from None
-        except OSError as error:
-            raise ParameterError(f"cannot read walk parameter file {path}: {error}") from None
-        try:
-            values = yaml.safe_load(text)
-        except yaml.YAMLError as error:
-            first_line = str(error).splitlines()[0]
-            raise ParameterError(f"{path} is not valid YAML: {first_line}") from None
-        if values is None:
-            values = {}
-        if not isinstance(values, dict):
-            raise ParameterError(
-                f"{path} must be a mapping name: value, got a {type(values).__name__}"
-            )
+        values = read_mapping(path, "walk parameter file")
         return cls.from_dict(values)
 
     def to_yaml(self, path: str | Path) -> Path:
         """Write all parameters as a flat YAML mapping, in declaration order; returns the path."""
-        path = Path(path)
-        path.write_text(yaml.safe_dump(self.to_dict(), sort_keys=False), encoding="utf-8")
-        return path
+        return write_mapping(path, self.to_dict())

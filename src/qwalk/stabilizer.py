@@ -57,10 +57,12 @@ if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
 
     from qwalk.engine import WalkEngine, WalkOutput
+    from qwalk.params import WalkParams
     from qwalk.robots import Robot
 
 __all__ = [
     "PID",
+    "FootstepConfig",
     "FusedAngles",
     "ImuResetSource",
     "PIDConfig",
@@ -411,6 +413,65 @@ class StabilityStopConfig:
         _number(self, "pause_duration", lo=0.0, hi=60.0)
 
 
+@dataclass(frozen=True, kw_only=True)
+class FootstepConfig:
+    """Footstep adaptation: step towards where the trunk tips (a capture-point style rule).
+
+    The PID only moves the trunk over the support foot; a robot pushed hard enough has to put
+    its next foot elsewhere. Every tick the stabilizer measures how the trunk tips from the IMU
+    alone, as a fused-angle error against the engine's goal and the gyro rate,
+
+        ``tip_x = θ_measured − θ_goal``, ``ṫip_x = ω_y``  (forward, +x),
+        ``tip_y = φ_goal − φ_measured``, ``ṫip_y = −ω_x``  (to the left, +y),
+
+    and turns each axis into a step offset [m] like the capture point ``ξ = x + ẋ/ω₀`` of an
+    inverted pendulum (for a trunk pivoting about the support foot, ``x ≈ h·tip``,
+    ``ẋ ≈ h·ṫip``):
+
+        ``s = angle_gain·tip + rate_gain·ṫip``, ``offset = clip(s − clip(s, ±deadband), ±max)``.
+
+    The deadband keeps the normal walk's own sway (and the steady few hundredths of a radian
+    between goal and measured pitch) out of the steps. The offset is added to the command as a
+    velocity, ``Δvx = offset_x / (H·x_speed_multiplier)`` and
+    ``Δvy = offset_y / (2·H·y_speed_multiplier)`` with the half-step time ``H``, so the engine
+    places the next footstep by that much further at its next half-step boundary (it reads the
+    command only there; a lateral step is taken only by the foot on the side it goes to, see
+    :class:`~qwalk.engine.WalkEngine`). Nothing is added in IDLE, PAUSED, START_MOVEMENT and
+    STOP_MOVEMENT.
+
+    Attributes:
+        active: adapt the footsteps at all.
+        angle_gain_x: forward step per rad of forward tip [m/rad].
+        rate_gain_x: forward step per rad/s of forward tip rate [m·s/rad].
+        deadband_x: forward and backward offsets below this are dropped [m].
+        max_x: bound of the forward offset [m].
+        angle_gain_y: lateral step per rad of sideways tip [m/rad].
+        rate_gain_y: lateral step per rad/s of sideways tip rate [m·s/rad].
+        deadband_y: lateral offsets below this are dropped [m].
+        max_y: bound of the lateral offset [m].
+    """
+
+    active: bool = True
+    angle_gain_x: float = 0.3
+    rate_gain_x: float = 0.0
+    deadband_x: float = 0.02
+    max_x: float = 0.1
+    angle_gain_y: float = 0.3
+    rate_gain_y: float = 0.0
+    deadband_y: float = 0.02
+    max_y: float = 0.08
+    level_gain: float = 0.0
+    level_deadband: float = 0.1
+
+    def __post_init__(self) -> None:
+        _flag(self, "active")
+        for name in ("angle_gain_x", "rate_gain_x", "angle_gain_y", "rate_gain_y"):
+            _number(self, name)
+        for name in ("deadband_x", "max_x", "deadband_y", "max_y", "level_deadband"):
+            _number(self, name, lo=0.0)
+        _number(self, "level_gain", lo=0.0, hi=1.0)
+
+
 _SECTIONS: dict[type, dict[str, type]] = {}
 """Per config class: the names of its nested config fields and their classes."""
 
@@ -444,11 +505,13 @@ class StabilizerConfig:
     pid: PIDConfig = field(default_factory=PIDConfig)
     phase_reset: PhaseResetConfig = field(default_factory=PhaseResetConfig)
     stability_stop: StabilityStopConfig = field(default_factory=StabilityStopConfig)
+    footstep: FootstepConfig = field(default_factory=FootstepConfig)
 
     def __post_init__(self) -> None:
         _nested(self, "pid", PIDConfig)
         _nested(self, "phase_reset", PhaseResetConfig)
         _nested(self, "stability_stop", StabilityStopConfig)
+        _nested(self, "footstep", FootstepConfig)
 
     @property
     def phase_rest(self) -> bool:
@@ -467,6 +530,7 @@ class StabilizerConfig:
                     "imu": {"active": False},
                 },
                 "stability_stop": {"active": False},
+                "footstep": {"active": False},
             }
         )
 
@@ -574,6 +638,7 @@ _SECTIONS.update(
             "pid": PIDConfig,
             "phase_reset": PhaseResetConfig,
             "stability_stop": StabilityStopConfig,
+            "footstep": FootstepConfig,
         },
         PIDConfig: {"pitch": PIDGains, "roll": PIDGains},
         PhaseResetConfig: {
@@ -655,6 +720,12 @@ class PID:
 # --- stabilizer --------------------------------------------------------------------------------
 
 
+def _adapt(signal: float, deadband: float, limit: float) -> float:
+    """``signal`` less its part inside ``±deadband``, clipped to ``±limit``."""
+    value = signal - max(-deadband, min(deadband, signal))
+    return max(-limit, min(limit, value))
+
+
 class Stabilizer:
     """The closed loop between engine and IK: call :meth:`update` once per tick.
 
@@ -666,6 +737,8 @@ class Stabilizer:
     Attributes:
         last_error: (pitch, roll) fused-angle error ``goal − measured`` of the last tick [rad].
         last_correction: (pitch, roll) PID outputs of the last tick [m or rad].
+        step_offset: (x, y) footstep offset of the last tick [m], in the support frame
+            (:class:`FootstepConfig`); :meth:`adapt_command` adds it to the next command.
         resets: number of phase resets fired since :meth:`reset`.
         pauses: number of ticks since :meth:`reset` on which a pause was requested.
     """
@@ -708,6 +781,8 @@ class Stabilizer:
         self._rest_time = 0.0
         self.last_error = (0.0, 0.0)
         self.last_correction = (0.0, 0.0)
+        self.step_offset = (0.0, 0.0)
+        self._level = (0.0, 0.0)
         self.resets = 0
         self.pauses = 0
 
@@ -748,10 +823,11 @@ class Stabilizer:
         measured = fused_from_quat(observation["imu_quat"])
         self._stability_stop(engine, output, observation)
         support_to_trunk = output.support_to_trunk
+        goal = fused_from_matrix(support_to_trunk[:3, :3])
+        self._footstep(state, goal, measured, observation)
         if not cfg.pid.active or state in _HOLD_STATES:
             self.last_error = self.last_correction = (0.0, 0.0)
             return support_to_trunk
-        goal = fused_from_matrix(support_to_trunk[:3, :3])
         error_pitch = goal.pitch - measured.pitch
         error_roll = goal.roll - measured.roll
         u_pitch = self.pitch_pid.update(error_pitch, dt)
@@ -767,7 +843,71 @@ class Stabilizer:
             corrected[:3, :3] = _matrix_from_quat(quat_from_fused(target))
         return corrected
 
+    def adapt_command(
+        self, cmd: tuple[float, float, float], params: WalkParams
+    ) -> tuple[float, float, float]:
+        """The command ``(vx, vy, wz)`` with the footstep offset of the last :meth:`update` added
+        (see :class:`FootstepConfig`); ``cmd`` itself when footstep adaptation is off.
+
+        Args:
+            cmd: the commanded ``(vx [m/s], vy [m/s], wz [rad/s])``.
+            params: the engine's walk parameters (half-step time and speed multipliers).
+        """
+        if not self.config.footstep.active:
+            return cmd
+        offset_x, offset_y = self.step_offset
+        if offset_x == 0.0 and offset_y == 0.0:
+            return cmd
+        half = 0.5 / params.freq
+        vx, vy, wz = cmd
+        return (
+            vx + offset_x / (half * params.x_speed_multiplier),
+            vy + offset_y / (2.0 * half * params.y_speed_multiplier),
+            wz,
+        )
+
+    def flying_target(self, output: WalkOutput) -> np.ndarray:
+        """(4, 4) pose of the flying sole in the support frame, its orientation turned back by
+        the support foot's tip so that it lands level (see :class:`FootstepConfig`)."""
+        level_x, level_y = self._level
+        if output.double_support or (level_x == 0.0 and level_y == 0.0):
+            return output.support_to_flying
+        cx, sx = math.cos(level_x), math.sin(level_x)
+        cy, sy = math.cos(level_y), math.sin(level_y)
+        # Tip of the support frame in the world: Ry(tip_x)·Rx(−tip_y); the foot gets its inverse.
+        tip = np.array(((cx, 0.0, sx), (0.0, 1.0, 0.0), (-sx, 0.0, cx))) @ np.array(
+            ((1.0, 0.0, 0.0), (0.0, cy, sy), (0.0, -sy, cy))
+        )
+        target = output.support_to_flying.copy()
+        target[:3, :3] = tip.T @ target[:3, :3]
+        return target
+
     # -- parts -------------------------------------------------------------------------------
+
+    def _footstep(
+        self,
+        state: WalkState,
+        goal: FusedAngles,
+        measured: FusedAngles,
+        observation: Mapping[str, np.ndarray],
+    ) -> None:
+        """Set :attr:`step_offset` from the trunk's tip (see :class:`FootstepConfig`)."""
+        cfg = self.config.footstep
+        if not cfg.active or state not in _FLYING_STATES:
+            self.step_offset = (0.0, 0.0)
+            self._level = (0.0, 0.0)
+            return
+        gyro = observation["gyro"]
+        tip_x, rate_x = measured.pitch - goal.pitch, float(gyro[1])
+        tip_y, rate_y = goal.roll - measured.roll, -float(gyro[0])
+        self._level = (
+            cfg.level_gain * _adapt(tip_x, cfg.level_deadband, math.inf),
+            cfg.level_gain * _adapt(tip_y, cfg.level_deadband, math.inf),
+        )
+        self.step_offset = (
+            _adapt(cfg.angle_gain_x * tip_x + cfg.rate_gain_x * rate_x, cfg.deadband_x, cfg.max_x),
+            _adapt(cfg.angle_gain_y * tip_y + cfg.rate_gain_y * rate_y, cfg.deadband_y, cfg.max_y),
+        )
 
     def _filter_imu(self, observation: Mapping[str, np.ndarray], dt: float) -> None:
         acc_y = float(observation["accelerometer"][1])
