@@ -212,7 +212,7 @@ def test_phase_rest_follows_the_reset_sources() -> None:
         ),
         ("stability_stop:\n  active: 1\n", "'stability_stop.active': must be true or false"),
         ("stability_stop: 3\n", "'stability_stop' must be a mapping, got int"),
-        ("[1, 2]\n", "stabilizer config must be a mapping, got list"),
+        ("[1, 2]\n", "must be a mapping, got a list"),
         ("pid: {p: [\n", "is not valid YAML"),
     ],
 )
@@ -384,3 +384,22 @@ def test_rough_ground_and_pid_tuning_run(wolfgang) -> None:
     assert (config.pid.pitch.p, config.pid.roll.d) == (0.1, 0.01)
     with pytest.raises(QwalkError, match="unknown PID mode 'sideways'"):
         tune_pid(wolfgang, mode="sideways")
+
+
+def test_footstep_offset_is_added_to_the_command_as_a_velocity() -> None:
+    robot = load_robot("wolfgang")
+    params = robot.default_params
+    half = 0.5 / params.freq
+    stabilizer = Stabilizer(StabilizerConfig(), robot)
+    assert stabilizer.adapt_command((0.2, 0.0, 0.1), params) == (0.2, 0.0, 0.1)
+    stabilizer.step_offset = (0.05, -0.02)
+    expected = (
+        0.2 + 0.05 / (half * params.x_speed_multiplier),
+        -0.02 / (2.0 * half * params.y_speed_multiplier),
+        0.1,
+    )
+    assert stabilizer.adapt_command((0.2, 0.0, 0.1), params) == pytest.approx(expected)
+    off = Stabilizer(StabilizerConfig().replace({"footstep.active": False}), robot)
+    off.step_offset = (0.05, -0.02)
+    command = (0.2, 0.0, 0.1)
+    assert off.adapt_command(command, params) is command

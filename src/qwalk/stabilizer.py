@@ -15,6 +15,11 @@ The open-loop engine (:mod:`qwalk.engine`) knows nothing of the robot's state. T
   each source has its own switch, threshold and minimum phase.
 - **Phase rest.** On whenever a reset source is: a step then does not end by time but waits for
   contact (:meth:`qwalk.engine.WalkEngine.set_phase_rest`), at most ``max_rest`` seconds.
+- **Footstep adaptation.** The trunk's tip (fused-angle error and gyro rate) moves the next
+  footstep like a capture point: :meth:`Stabilizer.adapt_command` adds a clipped offset to the
+  command, which the engine reads at the next half-step boundary; while the trunk tips, the
+  flying foot is turned level (:meth:`Stabilizer.flying_target`) so that it lands flat
+  (:class:`FootstepConfig`). The reference has no such part.
 - **Stability stop.** Too much roll, pitch or angular velocity requests a pause
   (:meth:`qwalk.engine.WalkEngine.request_pause`): the walk stands in double support at the end
   of the step for ``pause_duration`` and then walks on. qwalk's PAUSED holds the pose (the
@@ -52,6 +57,7 @@ import yaml
 
 from qwalk.engine import WalkState
 from qwalk.errors import ParameterError
+from qwalk.yamlio import read_mapping, write_mapping
 
 if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
@@ -436,31 +442,69 @@ class FootstepConfig:
     ``Δvy = offset_y / (2·H·y_speed_multiplier)`` with the half-step time ``H``, so the engine
     places the next footstep by that much further at its next half-step boundary (it reads the
     command only there; a lateral step is taken only by the foot on the side it goes to, see
-    :class:`~qwalk.engine.WalkEngine`). Nothing is added in IDLE, PAUSED, START_MOVEMENT and
-    STOP_MOVEMENT.
+    :class:`~qwalk.engine.WalkEngine`). Nothing is added outside the stepping states (IDLE,
+    PAUSED, START_MOVEMENT, STOP_MOVEMENT).
+
+    **Landing level.** A robot pushed from behind tips forward on the toes of its support foot;
+    the IK places the flying foot relative to the trunk, so it swings tipped by as much, toe
+    first, touches down early (the phase reset then cuts the step short) and on its toe. While a
+    foot flies, its target orientation is therefore turned back by ``level_gain·tip`` beyond
+    ``level_deadband``, about the support frame (``R ← (Ry(tip_x)·Rx(−tip_y))ᵀ·R``): with gain 1
+    it lands flat on level ground. Its position is left alone (the pivot of the tip, the toe,
+    is not known from the IMU). On Wolfgang this and the step offset together raise the
+    survived push from behind; either alone does not.
+
+    The defaults were tuned on Wolfgang walking at 0.2 m/s with small grids of
+    :func:`qwalk.push.push_benchmark` on seeds 100-105 (apart from the benchmark's 0-19), 4-6
+    trials per direction. The push landscape is rough: neighbouring gains differ by up to
+    0.5 N·s, so the defaults are the best balance over the three directions, not an optimum.
+    In the 20-trial benchmark (seeds 0-19) the whole stabilizer with them survives 2.25 / 2.81
+    / 1.69 N·s from the front / back / side against 2.06 / 2.16 / 1.97 N·s without this part:
+    better from the front and behind, worse from the side.
 
     Attributes:
-        active: adapt the footsteps at all.
-        angle_gain_x: forward step per rad of forward tip [m/rad].
-        rate_gain_x: forward step per rad/s of forward tip rate [m·s/rad].
-        deadband_x: forward and backward offsets below this are dropped [m].
-        max_x: bound of the forward offset [m].
-        angle_gain_y: lateral step per rad of sideways tip [m/rad].
-        rate_gain_y: lateral step per rad/s of sideways tip rate [m·s/rad].
-        deadband_y: lateral offsets below this are dropped [m].
-        max_y: bound of the lateral offset [m].
+        active: adapt the footsteps at all. Default on.
+        angle_gain_x: forward step per rad of forward tip [m/rad]. Default 0.3: 0.5 survived
+            about as much from behind but less from the front and the side; 0.8 walks itself
+            over without a push (a step that feeds the tip back).
+        rate_gain_x: forward step per rad/s of forward tip rate [m·s/rad]. Default 0.02: the
+            gyro sees a push at once, the tip angle only a quarter step later, too late for the
+            step being planned; 0.04 and more survived less from the front.
+        deadband_x: forward and backward offsets below this are dropped [m]. Default 0.02: the
+            normal walk's tip (−0.07 to −0.02 rad, a steady offset from the goal pitch) and
+            pitch rate (±0.45 rad/s) stay inside it.
+        max_x: bound of the forward offset [m]. Default 0.1 (about twice the step at 0.2 m/s,
+            well inside the IK's reach); 0.14 survived no larger pushes.
+        angle_gain_y: lateral step per rad of sideways tip [m/rad]. Default 0.3: with the
+            step offset alone (no rate, no levelling) it survived 2.8 against 2.1 N·s from the
+            side (seeds 100-103); 0.5 was no better. With the default levelling, 0, 0.2 and 0.3
+            survive the same from the side (1.9 N·s, seeds 100-107).
+        rate_gain_y: lateral step per rad/s of sideways tip rate [m·s/rad]. Default 0: the gait
+            itself rolls the trunk at up to ±1.5 rad/s, as fast as a push does, and 0.02
+            survived less from the side.
+        deadband_y: lateral offsets below this are dropped [m]. Default 0.02 (the normal
+            walk's roll error of ±0.1 rad gives at most 0.03 m, mostly inside it).
+        max_y: bound of the lateral offset [m]. Default 0.08 (half the foot distance).
+        level_gain_x: fraction of the forward or backward tip by which the flying foot is
+            levelled [0, 1]. Default 1: from behind 2.9 against 2.4 N·s with 0.5 and 2.3
+            without (seeds 100-103).
+        level_gain_y: the same for the sideways tip [0, 1]. Default 0: levelling the roll
+            survived less from the side and the front.
+        level_deadband: tips below this are not levelled [rad]. Default 0.1: the normal walk
+            (tip within ±0.1 rad) is left as it is; 0.05 and 0.15 survived no more, 0.2 less.
     """
 
     active: bool = True
     angle_gain_x: float = 0.3
-    rate_gain_x: float = 0.0
+    rate_gain_x: float = 0.02
     deadband_x: float = 0.02
     max_x: float = 0.1
     angle_gain_y: float = 0.3
     rate_gain_y: float = 0.0
     deadband_y: float = 0.02
     max_y: float = 0.08
-    level_gain: float = 0.0
+    level_gain_x: float = 1.0
+    level_gain_y: float = 0.0
     level_deadband: float = 0.1
 
     def __post_init__(self) -> None:
@@ -469,7 +513,8 @@ class FootstepConfig:
             _number(self, name)
         for name in ("deadband_x", "max_x", "deadband_y", "max_y", "level_deadband"):
             _number(self, name, lo=0.0)
-        _number(self, "level_gain", lo=0.0, hi=1.0)
+        _number(self, "level_gain_x", lo=0.0, hi=1.0)
+        _number(self, "level_gain_y", lo=0.0, hi=1.0)
 
 
 _SECTIONS: dict[type, dict[str, type]] = {}
@@ -500,6 +545,19 @@ class StabilizerConfig:
           roll_rate_limit: 5.7
           pitch_rate_limit: 1.3
           pause_duration: 1.0
+        footstep:
+          active: true
+          angle_gain_x: 0.3
+          rate_gain_x: 0.02
+          deadband_x: 0.02
+          max_x: 0.1
+          angle_gain_y: 0.3
+          rate_gain_y: 0.0
+          deadband_y: 0.02
+          max_y: 0.08
+          level_gain_x: 1.0
+          level_gain_y: 0.0
+          level_deadband: 0.1
     """
 
     pid: PIDConfig = field(default_factory=PIDConfig)
@@ -579,20 +637,7 @@ class StabilizerConfig:
             ParameterError: the file is missing or not valid YAML (the message names the file),
                 or a key or value is invalid (see :meth:`from_dict`).
         """
-        path = Path(path)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise ParameterError(f"stabilizer config file not found: {path}") from None
-        except OSError as error:
-            raise ParameterError(f"cannot read stabilizer config file {path}: {error}") from None
-        try:
-            values = yaml.safe_load(text)
-        except yaml.YAMLError as error:
-            first_line = str(error).splitlines()[0]
-            raise ParameterError(f"{path} is not valid YAML: {first_line}") from None
-        if values is None:
-            values = {}
+        values = read_mapping(path, "stabilizer config file")
         try:
             return cls.from_dict(values)
         except ParameterError as error:
@@ -600,9 +645,7 @@ class StabilizerConfig:
 
     def to_yaml(self, path: str | Path) -> Path:
         """Write the whole config as nested YAML; returns the path."""
-        path = Path(path)
-        path.write_text(yaml.safe_dump(self.to_dict(), sort_keys=False), encoding="utf-8")
-        return path
+        return write_mapping(path, self.to_dict())
 
 
 def stabilizer_config(
@@ -901,8 +944,8 @@ class Stabilizer:
         tip_x, rate_x = measured.pitch - goal.pitch, float(gyro[1])
         tip_y, rate_y = goal.roll - measured.roll, -float(gyro[0])
         self._level = (
-            cfg.level_gain * _adapt(tip_x, cfg.level_deadband, math.inf),
-            cfg.level_gain * _adapt(tip_y, cfg.level_deadband, math.inf),
+            cfg.level_gain_x * _adapt(tip_x, cfg.level_deadband, math.inf),
+            cfg.level_gain_y * _adapt(tip_y, cfg.level_deadband, math.inf),
         )
         self.step_offset = (
             _adapt(cfg.angle_gain_x * tip_x + cfg.rate_gain_x * rate_x, cfg.deadband_x, cfg.max_x),
