@@ -24,6 +24,9 @@ from qwalk.paper import TABLE2
 from qwalk.params import WalkParams
 from qwalk.robots import load_robot
 
+CANDIDATES = 10
+"""Pareto trials, best scalarized first, that a baseline re-evaluates under the paper's protocol:
+the study scored the fast ladder, the baseline is the best of these by the paper's."""
 GUARD_RATIO = 0.9
 """A direction fails the guard below this fraction of its recorded speed."""
 STUDIES = Path("studies")
@@ -47,6 +50,8 @@ class Summary:
     best_commands: dict[str, float]
     """The commanded speed at which each max speed was reached."""
     scalarized: float
+    note: str = ""
+    """How best.yaml was made from the trial, where it is more than an export."""
 
     @classmethod
     def from_yaml(cls, path: Path) -> Summary:
@@ -58,16 +63,22 @@ class Summary:
 
 
 def write_baseline(robot_name: str, study_name: str, storage: str, out: Path) -> Summary:
-    """Export the study's best trial to ``out`` with its summary, Pareto CSV and plots."""
+    """Write ``out``: the best of the top Pareto trials by the paper's protocol, its summary, the
+    Pareto front as CSV and the plots."""
     from qwalk.optimize import best_trial, load_existing_study, trial_params, trial_scalarized
 
     robot = load_robot(robot_name)
     study = load_existing_study(study_name, storage)
-    best = best_trial(study)
-    params = trial_params(best, robot)
+    candidates = sorted(study.best_trials, key=trial_scalarized, reverse=True)[:CANDIDATES]
+    if not candidates:
+        candidates = [best_trial(study)]
+    scored = []
+    for trial in candidates:
+        params = trial_params(trial, robot)
+        scored.append((evaluate(robot, params, protocol="paper"), trial, params))
+    result, best, params = max(scored, key=lambda entry: entry[0].scalarized)
     out.mkdir(parents=True, exist_ok=True)
     params.to_yaml(out / "best.yaml")
-    result = evaluate(robot, params, protocol="paper")
     trials = study.get_trials(deepcopy=False)
     complete = [t for t in trials if t.state.name == "COMPLETE"]
     starts = [t.datetime_start for t in trials if t.datetime_start]

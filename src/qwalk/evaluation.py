@@ -352,13 +352,15 @@ def _ladder_paper(trial: TrialRunner, name: str, runs: list[RunRecord]) -> float
 
 
 def _ladder_fast(trial: TrialRunner, name: str, runs: list[RunRecord]) -> float:
-    """Coarse-to-fine: climb in strides of FAST_STRIDE increments, then refine the last stride.
+    """Coarse-to-fine: climb 1, 1 + FAST_STRIDE, ... increments, then refine the last stride.
 
     The refinement replays the paper's stopping rule inside the stride, so the result agrees with
     the linear ladder within one increment when achieved speed rises with the command.
     """
     top = trial.config.max_steps_per_direction
-    coarse = range(FAST_STRIDE, top + 1, FAST_STRIDE)
+    # The first rung is the paper's first speed: a gait that drifts the wrong way at a slow
+    # command scores 0 under the paper's rule, and the ladder must not step over that.
+    coarse = range(1, top + 1, FAST_STRIDE)
     best, best_k, stopped = _climb(trial, name, coarse, runs, 0.0)
     if stopped and not runs[-1].fell:
         trial.reset_pose()  # a fall re-initialised the robot already
