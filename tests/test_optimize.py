@@ -128,22 +128,9 @@ def test_kill_9_of_a_worker_fails_its_trial_keeps_the_rest_and_the_study_goes_on
     robot.default_params.to_yaml(defaults)
     base = [sys.executable, "-m", "qwalk.cli", "optimize", "--robot", "wolfgang", "--storage", url]
     base += ["--sampler", "motpe", "--seed", "1"]
-    assert (
-        main(
-            [
-                "optimize",
-                "--robot",
-                "wolfgang",
-                "--storage",
-                url,
-                "--sampler",
-                "motpe",
-                "--trials",
-                "2",
-            ]
-        )
-        == 0
-    )
+    two_more = ["optimize", "--robot", "wolfgang", "--storage", url, "--sampler", "motpe"]
+    two_more += ["--trials", "2"]
+    assert main(two_more) == 0
     completed_before = {t.number: t.values for t in _study("wolfgang-motpe", url).trials}
 
     # The enqueued walk takes seconds per trial, so the worker is surely inside it when killed.
@@ -170,22 +157,7 @@ def test_kill_9_of_a_worker_fails_its_trial_keeps_the_rest_and_the_study_goes_on
     for number, values in completed_before.items():
         assert study.trials[number].values == values, "no completed trial is lost"
 
-    assert (
-        main(
-            [
-                "optimize",
-                "--robot",
-                "wolfgang",
-                "--storage",
-                url,
-                "--sampler",
-                "motpe",
-                "--trials",
-                "2",
-            ]
-        )
-        == 0
-    )
+    assert main(two_more) == 0
     study = _study("wolfgang-motpe", url)
     assert sum(t.state == TrialState.COMPLETE for t in study.trials) == len(completed_before) + 2
     assert not study.get_trials(states=(TrialState.RUNNING,))

@@ -123,7 +123,6 @@ def bench_trial(robot: str = "wolfgang", trials: int = 20, seed: int = 0) -> dic
     the 1500-trial recipe assumes :data:`RECIPE_WORKERS` workers at the measured mean.
     """
     from qwalk.evaluation import evaluate
-    from qwalk.optimize import StudyConfig, optimize
     from qwalk.robots import load_robot
 
     loaded = load_robot(robot)
@@ -131,18 +130,7 @@ def bench_trial(robot: str = "wolfgang", trials: int = 20, seed: int = 0) -> dic
         protocol: evaluate(loaded, loaded.default_params, protocol=protocol, seed=seed)
         for protocol in ("paper", "fast")
     }
-    with tempfile.TemporaryDirectory() as folder:
-        config = StudyConfig(
-            robot=robot,
-            sampler="mmotpe",
-            storage=f"journal:///{Path(folder) / 'bench.log'}",
-            trials=trials,
-            seed=seed,
-        )
-        start = time.perf_counter()
-        optimize(config)
-        wall = time.perf_counter() - start
-        sim = _study_sim_seconds(config)
+    wall, sim, _ = _timed_study(robot, "mmotpe", trials=trials, jobs=1, seed=seed)
     mean_trial = wall / trials
     return {
         "robot": robot,
@@ -159,21 +147,7 @@ def bench_trial(robot: str = "wolfgang", trials: int = 20, seed: int = 0) -> dic
 
 def bench_recipe(robot: str = "wolfgang", trials: int = 50, jobs: int = 2, seed: int = 0) -> dict:
     """``trials`` recipe trials with ``jobs`` worker processes on one study: wall s per trial."""
-    from qwalk.optimize import StudyConfig, optimize
-
-    with tempfile.TemporaryDirectory() as folder:
-        config = StudyConfig(
-            robot=robot,
-            sampler="recipe",
-            storage=f"journal:///{Path(folder) / 'recipe.log'}",
-            trials=trials,
-            jobs=jobs,
-            seed=seed,
-        )
-        start = time.perf_counter()
-        final = optimize(config).progress
-        wall = time.perf_counter() - start
-        sim = _study_sim_seconds(config)
+    wall, sim, final = _timed_study(robot, "recipe", trials=trials, jobs=jobs, seed=seed)
     return {
         "robot": robot,
         "trials": trials,
@@ -187,11 +161,25 @@ def bench_recipe(robot: str = "wolfgang", trials: int = 50, jobs: int = 2, seed:
     }
 
 
-def _study_sim_seconds(config: object) -> float:
-    from qwalk.optimize import create_study
+def _timed_study(robot: str, sampler: str, *, trials: int, jobs: int, seed: int) -> tuple:
+    """Run a fresh study in a temporary journal: (wall [s], simulated [s], final Progress)."""
+    from qwalk.optimize import StudyConfig, create_study, optimize
 
-    study = create_study(config)  # type: ignore[arg-type]
-    return sum(trial.user_attrs.get("sim_seconds", 0.0) for trial in study.get_trials())
+    with tempfile.TemporaryDirectory() as folder:
+        config = StudyConfig(
+            robot=robot,
+            sampler=sampler,
+            storage=f"journal:///{Path(folder) / 'bench.log'}",
+            trials=trials,
+            jobs=jobs,
+            seed=seed,
+        )
+        start = time.perf_counter()
+        final = optimize(config).progress
+        wall = time.perf_counter() - start
+        study = create_study(config)
+        sim = sum(trial.user_attrs.get("sim_seconds", 0.0) for trial in study.get_trials())
+    return wall, sim, final
 
 
 SECTIONS: dict[str, Callable[..., dict]] = {
