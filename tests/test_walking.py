@@ -114,6 +114,21 @@ def test_ik_reaches_the_engine_targets_over_a_walk(robot_name: str) -> None:
     assert worst_rotation < IK_ROTATION_LIMIT
 
 
+@pytest.mark.parametrize("robot_name", [*ROBOTS, "nao"])
+def test_plan_gives_the_targets_of_act_tick_by_tick(robot_name: str) -> None:
+    """The trial's batched open-loop path: one `plan` per chunk equals an `act` per tick."""
+    robot = load_robot(robot_name)
+    acting, planning = WalkController(robot), WalkController(robot)
+    for command, stop in (((0.2, 0.05, 0.3), False), ((0.1, 0.0, 0.0), False), ((0, 0, 0), True)):
+        acting.stop = planning.stop = stop
+        expected = np.array([acting.act({"command": command}) for _ in range(150)])
+        actions, ik_errors = planning.plan(150, command)
+        assert actions.shape == expected.shape
+        assert np.abs(actions - expected).max() < 2e-3
+        assert ik_errors.max() < IK_POSITION_LIMIT
+    assert planning.engine.odometry == pytest.approx(acting.engine.odometry, abs=1e-12)
+
+
 def test_run_walk_writes_a_video(tmp_path) -> None:  # type: ignore[no-untyped-def]
     path = tmp_path / "walk.mp4"
     report = run_walk("wolfgang", None, (0.1, 0.0, 0.0), 0.4, video=path)

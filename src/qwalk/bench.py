@@ -9,10 +9,14 @@ import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from qwalk.engine import WalkEngine
 from qwalk.errors import QwalkError
 from qwalk.params import WalkParams
+
+if TYPE_CHECKING:
+    from qwalk.robots import Robot
 
 __all__ = ["SECTIONS", "bench_engine", "bench_loop", "bench_recipe", "bench_trial", "run_bench"]
 
@@ -84,7 +88,6 @@ def bench_loop(robot: str = "wolfgang", seconds: float = 10.0, repeats: int = 3)
     observation), the same for raw ``mj_step`` alone (the floor), their ratios, and the real-time
     factor. The fastest of ``repeats`` runs is kept: the machine is shared.
     """
-    import mujoco
 
     from qwalk.robots import load_robot
     from qwalk.walk import run_walk
@@ -94,15 +97,7 @@ def bench_loop(robot: str = "wolfgang", seconds: float = 10.0, repeats: int = 3)
         run_walk(loaded, loaded.default_params, BENCH_COMMAND, seconds) for _ in range(repeats)
     ]
     best = min(reports, key=lambda report: report.wall_time)
-    model = loaded.make_model()
-    data = mujoco.MjData(model)
-    substeps = round(1.0 / (125.0 * model.opt.timestep))
-    mujoco.mj_step(model, data, nstep=100)
-    ticks = 500
-    start = time.perf_counter()
-    for _ in range(ticks):
-        mujoco.mj_step(model, data, nstep=substeps)
-    raw_physics_us = (time.perf_counter() - start) / ticks * 1e6
+    raw_physics_us = _raw_physics_us(loaded)
     controller_us = best.engine_us + best.ik_us
     return {
         "robot": robot,
@@ -114,6 +109,20 @@ def bench_loop(robot: str = "wolfgang", seconds: float = 10.0, repeats: int = 3)
         "real_time_factor": best.sim_time / best.wall_time,
         "fell": best.fell,
     }
+
+
+def _raw_physics_us(robot: Robot, ticks: int = 500) -> float:
+    """µs of the bare ``mj_step`` substeps of one 125 Hz control tick: the floor of a trial."""
+    import mujoco
+
+    model = robot.make_model()
+    data = mujoco.MjData(model)
+    substeps = round(1.0 / (125.0 * model.opt.timestep))
+    mujoco.mj_step(model, data, nstep=100)
+    start = time.perf_counter()
+    for _ in range(ticks):
+        mujoco.mj_step(model, data, nstep=substeps)
+    return (time.perf_counter() - start) / ticks * 1e6
 
 
 def bench_trial(robot: str = "wolfgang", trials: int = 20, seed: int = 0) -> dict:
@@ -130,6 +139,10 @@ def bench_trial(robot: str = "wolfgang", trials: int = 20, seed: int = 0) -> dic
         protocol: evaluate(loaded, loaded.default_params, protocol=protocol, seed=seed)
         for protocol in ("paper", "fast")
     }
+    raw_physics_us = _raw_physics_us(loaded)
+    fast = good["fast"]
+    ticks = fast.sim_seconds * 125.0
+    controller_us = fast.controller_seconds / ticks * 1e6
     wall, sim, _ = _timed_study(robot, "mmotpe", trials=trials, jobs=1, seed=seed)
     mean_trial = wall / trials
     return {
@@ -138,9 +151,14 @@ def bench_trial(robot: str = "wolfgang", trials: int = 20, seed: int = 0) -> dic
         "mean_trial_s": mean_trial,
         "sim_s_per_wall_s": sim / wall,
         "good_trial_paper_s": good["paper"].wall_seconds,
-        "good_trial_fast_s": good["fast"].wall_seconds,
+        "good_trial_fast_s": fast.wall_seconds,
         "good_trial_paper_sim_s": good["paper"].sim_seconds,
-        "good_trial_fast_sim_s": good["fast"].sim_seconds,
+        "good_trial_fast_sim_s": fast.sim_seconds,
+        "good_trial_sim_s_per_wall_s": fast.sim_seconds / fast.wall_seconds,
+        "trial_controller_us_per_tick": controller_us,
+        "trial_other_us_per_tick": fast.wall_seconds / ticks * 1e6 - controller_us,
+        "raw_physics_us_per_tick": raw_physics_us,
+        "trial_controller_over_raw_physics": controller_us / raw_physics_us,
         "projected_recipe_h": mean_trial * RECIPE_TRIALS / RECIPE_WORKERS / 3600.0,
     }
 

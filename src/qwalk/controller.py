@@ -67,8 +67,9 @@ class WalkController:
             before the stabilizer's correction.
         stabilizer: The :class:`~qwalk.stabilizer.Stabilizer`, or None.
         last_ik: The :class:`~qwalk.ik.IKResult` of the last tick (or None).
-        engine_us: Wall time of the engine (and the stabilizer) in the last tick [µs].
-        ik_us: Wall time of the IK in the last tick [µs].
+        engine_us: Wall time of the engine (and the stabilizer) in the last tick [µs] (the
+            mean per tick of the last :meth:`plan`).
+        ik_us: Wall time of the IK in the last tick [µs] (likewise).
     """
 
     def __init__(
@@ -119,6 +120,39 @@ class WalkController:
         self.stop = False
         self.last_output = None
         self.last_ik = None
+
+    def plan(self, n: int, command: tuple[float, float, float]) -> tuple[np.ndarray, np.ndarray]:
+        """``n`` open-loop ticks at one command at once (the optimizer's trials).
+
+        The same targets as ``n`` calls of :meth:`act`, within the IK tolerance: the engine
+        advances tick by tick but evaluates its splines in bulk, and the IK solves all ticks in
+        one batch (:meth:`~qwalk.ik.LegIK.solve_batch`).
+
+        Returns:
+            (n, nu) joint position targets [rad] and (n,) the IK's largest sole position error
+            per tick [m].
+
+        Raises:
+            ParameterError: the controller has a stabilizer (it must see every tick's
+                observation) or ``n < 1``.
+        """
+        if self.stabilizer is not None:
+            raise ParameterError("plan is open loop; a stabilized controller must act per tick")
+        if n < 1:
+            raise ParameterError(f"plan needs at least one tick, got {n}")
+        start = time.perf_counter()
+        walk = self.engine.plan(self.control_dt, n, command, stop=self.stop)
+        trunk_to_left_soles, trunk_to_right_soles = walk.trunk_to_soles()
+        engine_done = time.perf_counter()
+        result = self.ik.solve_batch(trunk_to_left_soles, trunk_to_right_soles)
+        ik_done = time.perf_counter()
+        self.engine_us = (engine_done - start) * _US_PER_S / n
+        self.ik_us = (ik_done - engine_done) * _US_PER_S / n
+        self.last_output = self.engine.output
+        self.last_ik = result.tick(n - 1)
+        actions = np.tile(self._hold, (n, 1))
+        actions[:, self._leg_index] = result.q
+        return actions, result.position_error
 
     def act(self, observation: Mapping[str, np.ndarray]) -> np.ndarray:
         """One control tick: (nu,) joint position targets [rad] for ``observation["command"]``."""

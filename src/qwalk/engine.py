@@ -54,7 +54,7 @@ from qwalk.errors import ParameterError
 from qwalk.params import WalkParams
 from qwalk.splines import PoseSpline
 
-__all__ = ["WalkEngine", "WalkOutput", "WalkState"]
+__all__ = ["WalkEngine", "WalkOutput", "WalkPlan", "WalkState"]
 
 ZERO_DT = 1e-4
 """Time step [s] used when ``update`` is called with ``dt == 0`` (as bitbots does)."""
@@ -127,6 +127,52 @@ class WalkOutput:
         if self.left_support:
             return trunk_to_support, trunk_to_flying
         return trunk_to_flying, trunk_to_support
+
+
+@dataclass(frozen=True, kw_only=True)
+class WalkPlan:
+    """The poses of ``n`` consecutive ticks (:meth:`WalkEngine.plan`), in the support frames.
+
+    Attributes:
+        trunk_xyzrpy: (n, 6) trunk poses as in :attr:`WalkOutput.trunk_xyzrpy`.
+        flying_xyzrpy: (n, 6) flying-sole poses likewise.
+        left_support: (n,) whether the left foot is the support foot.
+    """
+
+    trunk_xyzrpy: np.ndarray
+    flying_xyzrpy: np.ndarray
+    left_support: np.ndarray
+
+    def trunk_to_soles(self) -> tuple[np.ndarray, np.ndarray]:
+        """(n, 4, 4) poses of the left and the right sole in the trunk frame, per tick."""
+        support_to_trunk = _pose_matrices(self.trunk_xyzrpy)
+        support_to_flying = _pose_matrices(self.flying_xyzrpy)
+        rotation_t = np.swapaxes(support_to_trunk[:, :3, :3], 1, 2)
+        trunk_to_support = np.zeros_like(support_to_trunk)
+        trunk_to_support[:, :3, :3] = rotation_t
+        position = support_to_trunk[:, :3, 3]
+        trunk_to_support[:, :3, 3] = -np.einsum("nij,nj->ni", rotation_t, position)
+        trunk_to_support[:, 3, 3] = 1.0
+        trunk_to_flying = trunk_to_support @ support_to_flying
+        left = self.left_support[:, None, None]
+        return (
+            np.where(left, trunk_to_support, trunk_to_flying),
+            np.where(left, trunk_to_flying, trunk_to_support),
+        )
+
+
+def _pose_matrices(xyzrpy: np.ndarray) -> np.ndarray:
+    """(n, 4, 4) transforms of (n, 6) positions and RPY angles, as `_pose_matrix` per row."""
+    x, y, z, roll, pitch, yaw = xyzrpy.T
+    cr, sr = np.cos(roll), np.sin(roll)
+    cp, sp = np.cos(pitch), np.sin(pitch)
+    cy, sy = np.cos(yaw), np.sin(yaw)
+    out = np.zeros((len(xyzrpy), 4, 4))
+    out[:, 0] = np.stack((cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr, x), axis=-1)
+    out[:, 1] = np.stack((sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr, y), axis=-1)
+    out[:, 2] = np.stack((-sp, cp * sr, cp * cr, z), axis=-1)
+    out[:, 3, 3] = 1.0
+    return out
 
 
 def _pose_matrix(x: float, y: float, z: float, roll: float, pitch: float, yaw: float) -> np.ndarray:
@@ -245,6 +291,11 @@ class WalkEngine:
         return self._state
 
     @property
+    def output(self) -> WalkOutput:
+        """The output of the last tick (of :meth:`update` or :meth:`plan`)."""
+        return self._output
+
+    @property
     def odometry(self) -> tuple[float, float, float]:
         """``(x [m], y [m], yaw [rad])`` of the trunk in the start frame.
 
@@ -355,11 +406,51 @@ class WalkEngine:
         Returns:
             The :class:`WalkOutput` of this tick.
         """
+        if self._advance(dt, cmd, stop):
+            self._output = self._evaluate()
+        return self._output
+
+    def plan(
+        self,
+        dt: float,
+        n: int,
+        cmd: tuple[float, float, float] = (0.0, 0.0, 0.0),
+        stop: bool = False,
+    ) -> WalkPlan:
+        """``n`` calls of :meth:`update` at once, the poses evaluated in bulk per half step.
+
+        The state machine advances tick by tick exactly as in ``update``; only the spline
+        evaluation, the larger part of a tick, is batched. For open-loop use, where nothing
+        reacts to the poses while they are planned (the optimizer's trials).
+
+        Returns:
+            The poses of the ``n`` ticks; :attr:`odometry` and the next ``update`` continue from
+            the last one.
+        """
+        times = np.empty(n)
+        left = np.empty(n, dtype=bool)
+        segments: list[tuple[int, PoseSpline, PoseSpline]] = []
+        for i in range(n):
+            self._advance(dt, cmd, stop)
+            if not segments or segments[-1][1:] != (self._trunk, self._foot):
+                segments.append((i, self._trunk, self._foot))
+            times[i] = self._t
+            left[i] = self._left_support
+        trunk, foot = np.empty((n, 6)), np.empty((n, 6))
+        bounds = [start for start, _, _ in segments[1:]] + [n]
+        for (start, trunk_spline, foot_spline), end in zip(segments, bounds, strict=True):
+            trunk[start:end] = trunk_spline(times[start:end])
+            foot[start:end] = foot_spline(times[start:end])
+        self._output = self._evaluate()
+        return WalkPlan(trunk_xyzrpy=trunk, flying_xyzrpy=foot, left_support=left)
+
+    def _advance(self, dt: float, cmd: tuple[float, float, float], stop: bool) -> bool:
+        """The state machine part of :meth:`update`; whether the poses are to be re-evaluated."""
         vx, vy, wz = cmd
         self._cmd = (float(vx), float(vy), float(wz))
         self._stop = bool(stop)
         if dt < 0.0:
-            return self._output
+            return False
         if dt == 0.0:
             dt = ZERO_DT
         freq = self._params.freq
@@ -369,11 +460,11 @@ class WalkEngine:
                 RuntimeWarning,
                 stacklevel=2,
             )
-            return self._output
+            return False
         state = self._state
         if state is WalkState.IDLE:
             if self._stop and not self._single_step:
-                return self._output
+                return False
             if self._single_step:
                 self._single_step_stop = True
                 # Start with the support that lets the first real step go outwards.
@@ -385,11 +476,11 @@ class WalkEngine:
         elif state is WalkState.PAUSED:
             self._time_paused += dt
             if self._time_paused < self._params.pause_duration:
-                return self._output
+                return False
             if self._pause_requested:
                 self._pause_requested = False
                 self._time_paused = 0.0
-                return self._output
+                return False
             self._transition(WalkState.WALKING, self._t)
         freq = self._params.freq
         last = self._phase
@@ -397,7 +488,7 @@ class WalkEngine:
         end = 0.5 if last < 0.5 else 1.0
         if phase >= end:
             if self._phase_rest and self._state is WalkState.WALKING:
-                return self._output
+                return False
             overshoot = (phase - end) / freq  # time already spent in the next half step [s]
             self._phase = end if end < 1.0 else 0.0
             self._finish_half_step(0.5 / freq)
@@ -407,8 +498,7 @@ class WalkEngine:
             phase = self._phase + overshoot * freq
         self._phase = phase
         self._t = (phase - 0.5 if phase >= 0.5 else phase) / freq
-        self._output = output = self._evaluate()
-        return output
+        return True
 
     # -- state machine ---------------------------------------------------------------------
 

@@ -22,6 +22,7 @@ from dataclasses import asdict, dataclass, field
 
 import mujoco
 import numpy as np
+from mujoco import rollout
 
 from qwalk.controller import WalkController
 from qwalk.envs.quintic_walk import QuinticWalkEnv
@@ -50,6 +51,10 @@ PROTOCOLS = ("paper", "fast")
 FAST_STRIDE = 4
 """Increments per coarse step of the fast ladder: about half the paper's runs on a good walk (a
 stride of 2 measured 26 runs against 21, and agreed no better with the paper's ladder)."""
+
+PLAN_CHUNK = 750
+"""Ticks the open-loop controller plans at once (1 s at 125 Hz): long enough to amortise a
+batch, short enough that a robot that falls early wastes little planning."""
 
 AIR_HEIGHT = 1.0
 """Trunk height of the steps in the air [m]: far from the floor for any robot here."""
@@ -123,6 +128,8 @@ class EvaluationResult:
     runs: tuple[RunRecord, ...]
     sim_seconds: float
     wall_seconds: float
+    controller_seconds: float = 0.0
+    """Wall time of the walk controller (engine and IK) within `wall_seconds` [s]."""
     reason: str = ""
 
     @property
@@ -163,6 +170,16 @@ class TrialRunner:
         )
         self.seed = seed
         self.sim_seconds = 0.0
+        self.controller_us = 0.0
+        """Wall time of the controller over all runs so far [µs]."""
+        self._last_yaw = 0.0
+        """Heading of the trunk at the last tick [rad]."""
+        self._yaw_total = 0.0
+        """Unwrapped heading change of the current run [rad]."""
+        self._time = 0.0
+        """Simulated time at the last tick [s]: a step back means MuJoCo reset a divergence."""
+        self._state = np.empty(mujoco.mj_stateSize(self.env.model, _STATE))
+        self._rollout = rollout.Rollout(nthread=0)
         self._gravity = self.env.model.opt.gravity.copy()
         model = self.env.model
         trunk = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, robot.trunk_body)
@@ -199,11 +216,13 @@ class TrialRunner:
 
         The loop talks to MuJoCo directly instead of through ``env.step``: the open-loop
         controller needs only the command, and building observations and infos every tick would
-        cost as much as the controller itself (only a stabilizer reads the sensors, so only then
-        is the observation built). Falls are judged from the trunk's free joint.
+        cost as much as the controller itself. Open loop, the controller plans a chunk of ticks
+        at once (:meth:`WalkController.plan`) and the physics then steps through it; with a
+        stabilizer it acts per tick on the observation. Falls are judged from the trunk's free
+        joint after every tick.
         """
         env, config = self.env, self.config
-        model, data, root = env.model, env.data, self._root
+        data, root = env.data, self._root
         standing = not any(command)
         schedule = (
             [(config.standing_seconds, 0.0)]
@@ -212,47 +231,95 @@ class TrialRunner:
         )
         self.controller.stop = standing
         start_pos = data.qpos[root : root + 3].copy()
-        start_yaw = last_yaw = _yaw(data.qpos[root + 3 : root + 7])
-        yaw_total = 0.0
-        substeps = env.n_substeps
-        closed_loop = self.controller.stabilizer is not None
+        self._last_yaw = start_yaw = _yaw(data.qpos[root + 3 : root + 7])
+        self._yaw_total = 0.0
+        self._time = data.time
+        step = self._step_closed_loop if self.controller.stabilizer else self._step_open_loop
         tick = 0
         for duration, fraction in schedule:
-            observation = {"command": tuple(fraction * c for c in command)}
             if fraction == 0.0:
                 self.controller.stop = True
-            for _ in range(round(duration / env.dt)):
-                if closed_loop:
-                    observation = {**env.observation(), "command": observation["command"]}
-                data.ctrl[:] = self.controller.act(observation)
-                mujoco.mj_step(model, data, nstep=substeps)
-                tick += 1
-                yaw = _yaw(data.qpos[root + 3 : root + 7])
-                yaw_total += _wrap(yaw - last_yaw)
-                last_yaw = yaw
-                reason = self._failure()
-                if reason:
-                    self.sim_seconds += tick * env.dt
-                    return _RunOutcome(np.zeros(3), 0.0, True, reason)
+            ticks, reason = step(tuple(fraction * c for c in command), round(duration / env.dt))
+            tick += ticks
+            if reason:
+                self.sim_seconds += tick * env.dt
+                return _RunOutcome(np.zeros(3), 0.0, True, reason)
         self.sim_seconds += tick * env.dt
         travelled = data.qpos[root : root + 3] - start_pos
         heading = _rotation_z(-start_yaw) @ travelled
-        return _RunOutcome(heading, yaw_total, False, "")
+        return _RunOutcome(heading, self._yaw_total, False, "")
 
-    def _failure(self) -> str:
-        data, root = self.env.data, self._root
-        if not math.isfinite(data.qpos[root + 2]) or data.warning[_BADQACC].number > 0:
-            return "diverged: MuJoCo instability warning"
-        ik = self.controller.last_ik
-        if ik is not None and ik.position_error > self.config.ik_error_limit:
-            return f"IK failed: sole error {ik.position_error:.3f} m"
-        if _tilt_beyond(data.qpos[root + 3 : root + 7], self.config.fall_angle):
-            return "fell: trunk tilted beyond the fall angle"
-        if data.qpos[root + 2] < 0.5 * self.params.trunk_height:
-            return "fell: trunk below half the trunk height"
-        return ""
+    def _step_open_loop(self, command: tuple[float, ...], n: int) -> tuple[int, str]:
+        """``n`` ticks at ``command``; (ticks run, reason of a fall or "").
+
+        Each chunk is planned at once, then simulated by `mujoco.rollout` without a Python step
+        per tick; its tick states are checked afterwards, and a fall ends the run at the tick
+        where it happened.
+        """
+        model, data, substeps = self.env.model, self.env.data, self.env.n_substeps
+        done = 0
+        while done < n:
+            chunk = min(PLAN_CHUNK, n - done)
+            actions, ik_errors = self.controller.plan(chunk, command)  # type: ignore[arg-type]
+            self.controller_us += (self.controller.engine_us + self.controller.ik_us) * chunk
+            mujoco.mj_getState(model, data, self._state, _STATE)
+            states, _ = self._rollout.rollout(
+                model,
+                data,
+                self._state[None],
+                np.repeat(actions, substeps, axis=0)[None],
+                initial_warmstart=data.qacc_warmstart[None],
+            )
+            ticks, reason = self._check(states[0, substeps - 1 :: substeps], ik_errors)
+            done += ticks
+            if reason:
+                return done, reason
+        return done, ""
+
+    def _step_closed_loop(self, command: tuple[float, ...], n: int) -> tuple[int, str]:
+        """``n`` ticks of the stabilized controller, which reads the observation every tick."""
+        env, controller = self.env, self.controller
+        state = self._state
+        for done in range(1, n + 1):
+            observation = {**env.observation(), "command": command}
+            env.data.ctrl[:] = controller.act(observation)
+            self.controller_us += controller.engine_us + controller.ik_us
+            mujoco.mj_step(env.model, env.data, nstep=env.n_substeps)
+            mujoco.mj_getState(env.model, env.data, state, _STATE)
+            ik_error = np.array([controller.last_ik.position_error])  # type: ignore[union-attr]
+            _, reason = self._check(state[None], ik_error)
+            if reason:
+                return done, reason
+        return n, ""
+
+    def _check(self, states: np.ndarray, ik_errors: np.ndarray) -> tuple[int, str]:
+        """Judge consecutive tick states (rows of `_STATE`): (ticks up to a fall, its reason).
+
+        Without a fall: (all rows, ""), and the heading change is added to the run's total.
+        A diverging step makes MuJoCo reset the data, which shows as the time going back.
+        """
+        root = 1 + self._root  # the state row starts with the time
+        times, height = states[:, 0], states[:, root + 2]
+        quats = states[:, root + 3 : root + 7]
+        diverged = ~np.isfinite(height) | (np.diff(times, prepend=self._time) <= 0.0)
+        tests = (
+            (diverged, "diverged: MuJoCo instability warning"),
+            (ik_errors > self.config.ik_error_limit, "IK failed: sole error {ik:.3f} m"),
+            (_tilts(quats) > self.config.fall_angle, "fell: trunk tilted beyond the fall angle"),
+            (height < 0.5 * self.params.trunk_height, "fell: trunk below half the trunk height"),
+        )
+        failed = np.logical_or.reduce([mask for mask, _ in tests])
+        if failed.any():
+            tick = int(np.argmax(failed))
+            reason = next(text for mask, text in tests if mask[tick])
+            return tick + 1, reason.format(ik=ik_errors[tick])
+        yaws = _yaws(quats)
+        self._yaw_total += float(np.sum(_wrap(np.diff(yaws, prepend=self._last_yaw))))
+        self._last_yaw, self._time = float(yaws[-1]), float(times[-1])
+        return len(states), ""
 
     def close(self) -> None:
+        self._rollout.close()
         self.env.close()
 
 
@@ -266,23 +333,29 @@ class _RunOutcome:
     reason: str
 
 
-_BADQACC = mujoco.mjtWarning.mjWARN_BADQACC
+_STATE = mujoco.mjtState.mjSTATE_FULLPHYSICS
+"""The state a rollout starts from and records: time, qpos, qvel, act, mocap and plugins."""
 
 
-def _tilt_beyond(quat_wxyz: np.ndarray, limit: float) -> bool:
-    """Whether |roll| or |pitch| (ZYX Euler angles of the trunk) exceeds ``limit`` [rad]."""
-    w, x, y, z = quat_wxyz
-    roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
-    pitch = math.asin(max(-1.0, min(1.0, 2.0 * (w * y - z * x))))
-    return abs(roll) > limit or abs(pitch) > limit
+def _tilts(quats_wxyz: np.ndarray) -> np.ndarray:
+    """(n,) larger of |roll| and |pitch| (ZYX Euler angles) of (n, 4) trunk quaternions [rad]."""
+    w, x, y, z = quats_wxyz.T
+    roll = np.arctan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+    pitch = np.arcsin(np.clip(2.0 * (w * y - z * x), -1.0, 1.0))
+    return np.maximum(np.abs(roll), np.abs(pitch))
+
+
+def _yaws(quats_wxyz: np.ndarray) -> np.ndarray:
+    """(n,) heading [rad] of (n, 4) trunk quaternions."""
+    w, x, y, z = quats_wxyz.T
+    return np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
 
 
 def _yaw(quat_wxyz: np.ndarray) -> float:
-    w, x, y, z = quat_wxyz
-    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    return float(_yaws(quat_wxyz[None])[0])
 
 
-def _wrap(angle: float) -> float:
+def _wrap(angle: np.ndarray) -> np.ndarray:
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
@@ -414,5 +487,6 @@ def evaluate(
         runs=tuple(runs),
         sim_seconds=trial.sim_seconds,
         wall_seconds=time.perf_counter() - start,
+        controller_seconds=trial.controller_us / 1e6,
         reason="" if not standing.fell else f"not standing: {standing.reason}",
     )

@@ -34,6 +34,14 @@ weighted equally unless `LegIK.solve` is told the support sole) leaves it mostly
 yaw, and `IKResult` reports it. As such targets are not met exactly, a coupled solve also stops
 once a step moves no joint by more than ``step_tolerance``. A robot without such an equality is
 solved exactly as before (the same code path).
+
+Batches. `LegIK.solve_batch` solves the targets of a whole run at once (the optimizer's open-loop
+trials know them all before the physics runs): the same Newton step as above, vectorised over the
+ticks in numpy on a kinematic chain of each leg read from the fixed-base model (its own forward
+kinematics and geometric Jacobians, which equal MuJoCo's to round-off). It never touches the
+sequential solver's warm start. What makes it cheap is the initial guess: every
+`BATCH_KEYFRAME_STRIDE`-th tick is solved from the seed, the ticks between start from the
+interpolation of their solved neighbours, and only the ticks not yet within tolerance iterate.
 """
 
 from __future__ import annotations
@@ -51,7 +59,7 @@ from qwalk.errors import ParameterError, RobotError
 if TYPE_CHECKING:
     from qwalk.robots import Robot
 
-__all__ = ["IKMethod", "IKResult", "JointCoupling", "LegIK"]
+__all__ = ["BatchIKResult", "IKMethod", "IKResult", "JointCoupling", "LegIK"]
 
 IKMethod = Literal["mink", "newton"]
 Side = Literal["left", "right"]
@@ -65,6 +73,14 @@ QP_SOLVER = "daqp"
 """The QP solver mink uses (the only one installed with qwalk)."""
 IK_DT = 1.0
 """[s] Integration step of mink's differential IK; with task gain 1 a QP is a full Newton step."""
+BATCH_KEYFRAME_STRIDE = 8
+"""Ticks between the keyframes `LegIK.solve_batch` solves from the seed (the rest start from
+their interpolation). Short enough that an interpolated tick converges in one or two steps."""
+SMALL_SINE = 1e-8
+"""Below this sine of a rotation angle, ``angle / sin(angle)`` is 1 to double precision."""
+NEAR_PI_COSINE = -0.999
+"""Rotations whose angle's cosine is below this (within 0.045 rad of π) have an axis the closed
+form of `_rotation_vectors` cannot resolve; MuJoCo converts those one by one."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -90,6 +106,44 @@ class IKResult:
             raise ParameterError(f"IKResult.q must be one-dimensional, got shape {self.q.shape}")
         if self.position_error < 0.0 or self.rotation_error < 0.0 or self.iterations < 0:
             raise ParameterError("IKResult errors and iterations must be non-negative")
+
+
+@dataclass(frozen=True, kw_only=True)
+class BatchIKResult:
+    """The outcome of one `LegIK.solve_batch`: one `IKResult` per tick, as arrays.
+
+    Attributes:
+        q: (T, n_left + n_right) leg joint angles [rad] (or [m]), leg order as `IKResult.q`.
+        position_error: (T,) [m] largest sole position error per tick, by forward kinematics.
+        rotation_error: (T,) [rad] largest sole rotation error per tick.
+        iterations: (T,) Newton steps each tick took from its initial guess (the seed for a
+            keyframe, the interpolation of its neighbours otherwise).
+    """
+
+    q: np.ndarray
+    position_error: np.ndarray
+    rotation_error: np.ndarray
+    iterations: np.ndarray
+
+    def __post_init__(self) -> None:
+        ticks = self.q.shape[0] if self.q.ndim == 2 else -1
+        if any(a.shape != (ticks,) for a in self._per_tick()):
+            raise ParameterError(
+                f"BatchIKResult needs q of shape (T, n) and (T,) errors and iterations, got "
+                f"{self.q.shape} and {[a.shape for a in self._per_tick()]}"
+            )
+
+    def _per_tick(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return self.position_error, self.rotation_error, self.iterations
+
+    def tick(self, index: int) -> IKResult:
+        """The `IKResult` of one tick (for code that reports a single solve)."""
+        return IKResult(
+            q=self.q[index].copy(),
+            position_error=float(self.position_error[index]),
+            rotation_error=float(self.rotation_error[index]),
+            iterations=int(self.iterations[index]),
+        )
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -294,6 +348,142 @@ def _fixed_base_model(robot: Robot) -> mujoco.MjModel:
     return model
 
 
+@dataclass(frozen=True, kw_only=True)
+class _BatchChain:
+    """Constants of the batched forward kinematics of both legs, laid out for numpy broadcasting.
+
+    Each leg is the product ``F_0 · X_1 · … · X_n`` of its fixed root pose ``F_0`` (the trunk
+    body and the fixed body offsets down to the first joint) and one local transform per joint,
+    ``X_k = J_k(θ) · F_k``: the joint's motion, then the fixed offsets down to the next joint
+    (the last one down to the sole site). With ``θ = q - qpos0``, ``s = sin θ`` and
+    ``v = 1 - cos θ``, a hinge's ``X_k`` is ``(A0 + s A1 + v A2, b0 + s b1 + v b2)`` (Rodrigues'
+    formula folded into the constant ``F_k``) and a slide's ``(A0, b0 + θ b3)``. A leg with
+    fewer joints than the other is padded with joints of zero axis: identity transforms with
+    zero Jacobian columns.
+
+    Batched arrays put the vector components first and (leg, tick) last, so that every numpy
+    operation runs over long contiguous rows of ticks; the constants below end in (2, 1) (leg,
+    broadcast over ticks). "n" is the number of joints per leg, padding included.
+
+    Attributes:
+        address: (2, n) qpos (= dof) address of each chain joint in the fixed-base model, -1 for
+            padding.
+        ref: (n, 2, 1) ``qpos0`` of each joint.
+        root_rot, root_pos: (3, 3, 2, 1) and (3, 2, 1): ``F_0``.
+        axis, anchor: (n, 3, 2, 1) joint axis and a point on it, in the joint's body frame.
+        hinge: (n, 2, 1) 1.0 for a hinge, 0.0 for a slide.
+        rot_terms: (n, 3, 3, 3, 2, 1) ``A0, A1, A2`` of each joint.
+        pos_terms: (n, 4, 3, 2, 1) ``b0, b1, b2, b3`` of each joint.
+    """
+
+    address: np.ndarray
+    ref: np.ndarray
+    root_rot: np.ndarray
+    root_pos: np.ndarray
+    axis: np.ndarray
+    anchor: np.ndarray
+    hinge: np.ndarray
+    rot_terms: np.ndarray
+    pos_terms: np.ndarray
+
+    @property
+    def size(self) -> int:
+        """Joints per leg, padding included."""
+        return self.address.shape[1]
+
+
+Frame = tuple[np.ndarray, np.ndarray]
+"""A rigid transform as (3, 3) rotation and (3,) translation."""
+
+
+def _compose(first: Frame, second: Frame) -> Frame:
+    """``first · second``."""
+    return first[0] @ second[0], first[0] @ second[1] + first[1]
+
+
+def _quat_frame(pos: np.ndarray, quat: np.ndarray) -> Frame:
+    """The transform of a MuJoCo position and unit quaternion."""
+    rot = np.empty(9)
+    mujoco.mju_quat2Mat(rot, quat)
+    return rot.reshape(3, 3), pos.copy()
+
+
+def _skew(vector: np.ndarray) -> np.ndarray:
+    """The (3, 3) matrix of ``vector ×``."""
+    x, y, z = vector
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+
+
+def _leg_chain(model: mujoco.MjModel, trunk: int, site: int) -> tuple[list[int], list[Frame]]:
+    """The joints from the trunk body down to a site, and the fixed transforms around them.
+
+    Returns:
+        The joint ids in chain order and ``[F_0, …, F_n]`` (see `_BatchChain`); ``F_0`` starts
+        at the trunk body's pose in the model's world frame (the trunk frame up to round-off).
+    """
+    bodies = []
+    body = int(model.site_bodyid[site])
+    while body != trunk:
+        bodies.append(body)
+        body = int(model.body_parentid[body])
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    fixed = (data.xmat[trunk].reshape(3, 3).copy(), data.xpos[trunk].copy())
+    joints: list[int] = []
+    frames: list[Frame] = []
+    for body in reversed(bodies):
+        fixed = _compose(fixed, _quat_frame(model.body_pos[body], model.body_quat[body]))
+        first = model.body_jntadr[body]
+        for joint in range(first, first + model.body_jntnum[body]):
+            joints.append(joint)
+            frames.append(fixed)
+            fixed = (np.eye(3), np.zeros(3))
+    frames.append(_compose(fixed, _quat_frame(model.site_pos[site], model.site_quat[site])))
+    return joints, frames
+
+
+def _joint_terms(model: mujoco.MjModel, joint: int, after: Frame) -> tuple[np.ndarray, ...]:
+    """``A0, A1, A2, b0, b1, b2, b3`` of one joint followed by the fixed transform `after`."""
+    rot, pos = after
+    zero3, zero33 = np.zeros(3), np.zeros((3, 3))
+    axis = model.jnt_axis[joint]
+    if model.jnt_type[joint] == mujoco.mjtJoint.mjJNT_SLIDE:
+        return rot, zero33, zero33, pos, zero3, zero3, axis.copy()
+    skew = _skew(axis)
+    offset = pos - model.jnt_pos[joint]
+    return rot, skew @ rot, skew @ skew @ rot, pos, skew @ offset, skew @ skew @ offset, zero3
+
+
+def _batch_chain(model: mujoco.MjModel, trunk: int, site_ids: tuple[int, ...]) -> _BatchChain:
+    """The `_BatchChain` of both legs of the fixed-base model (hinge and slide joints only)."""
+    legs = [_leg_chain(model, trunk, site) for site in site_ids]
+    size = max(len(joints) for joints, _ in legs)
+    address = -np.ones((2, size), dtype=int)
+    ref, hinge = np.zeros((size, 2)), np.ones((size, 2))
+    axis, anchor = np.zeros((size, 3, 2)), np.zeros((size, 3, 2))
+    rot_terms, pos_terms = np.zeros((size, 3, 3, 3, 2)), np.zeros((size, 4, 3, 2))
+    rot_terms[:, 0] = np.eye(3)[..., None]  # padding: identity transforms
+    for leg, (joints, frames) in enumerate(legs):
+        for k, joint in enumerate(joints):
+            address[leg, k] = model.jnt_qposadr[joint]
+            ref[k, leg] = model.qpos0[address[leg, k]]
+            hinge[k, leg] = float(model.jnt_type[joint] == mujoco.mjtJoint.mjJNT_HINGE)
+            axis[k, :, leg], anchor[k, :, leg] = model.jnt_axis[joint], model.jnt_pos[joint]
+            terms = _joint_terms(model, joint, frames[k + 1])
+            rot_terms[k, ..., leg], pos_terms[k, ..., leg] = terms[:3], terms[3:]
+    return _BatchChain(
+        address=address,
+        ref=ref[..., None],
+        root_rot=np.stack([frames[0][0] for _, frames in legs], axis=-1)[..., None],
+        root_pos=np.stack([frames[0][1] for _, frames in legs], axis=-1)[..., None],
+        axis=axis[..., None],
+        anchor=anchor[..., None],
+        hinge=hinge[..., None],
+        rot_terms=rot_terms[..., None],
+        pos_terms=pos_terms[..., None],
+    )
+
+
 class LegIK:
     """Inverse kinematics of both legs for sole poses given in the trunk frame.
 
@@ -302,6 +492,8 @@ class LegIK:
         ik = LegIK(load_robot("wolfgang"))
         left, right = walk_output.trunk_to_soles()
         result = ik.solve(left, right)   # result.q: leg joint targets [rad]
+        # A whole open-loop run at once, (T, 4, 4) targets each: result.q is (T, n).
+        batch = ik.solve_batch(lefts, rights)
 
     The problem solved at each iteration, with ``e`` the 6-D pose error of each sole (position
     [m], rotation [rad]), ``J`` its Jacobian, ``w`` its weight (1, or `support_weight` for the
@@ -459,6 +651,7 @@ class LegIK:
         self._row_weights = np.ones(12)
         self._weighted_error = np.zeros(12)
         self._init_reduced_coordinates()
+        self._init_batch()
         self._set_support(None)
         self.reset()
 
@@ -621,6 +814,225 @@ class LegIK:
         _site_jacobians(self.model, data, self._site_ids, jacobian)
         return jacobian[:, self._dof_adr]
 
+    def solve_batch(
+        self, trunk_to_left_sole: np.ndarray, trunk_to_right_sole: np.ndarray
+    ) -> BatchIKResult:
+        """The sole targets of a whole run at once: per tick, what the Newton `solve` reaches.
+
+        Every tick is solved to the same tolerances, iteration limit and objective as the
+        ``"newton"`` method of `solve` (both soles weighted equally; with couplings in their
+        reduced coordinates and with the same stall test), whatever `method` is, vectorised
+        over the ticks. Initial guesses replace the warm start: every `BATCH_KEYFRAME_STRIDE`-th
+        tick (and the last) starts from the seed, the others from the cubic interpolation of
+        their neighbouring keyframes' solutions (clipped to the limits). So a tick's solution
+        lies within the tolerances of the sequential one, not bit for bit on it. The sequential
+        warm start is untouched.
+        Never raises for unreachable targets: those ticks return their best effort and error.
+
+        Args:
+            trunk_to_left_sole: (T, 4, 4) homogeneous poses [m] of the left sole site in the
+                trunk frame, one per tick.
+            trunk_to_right_sole: (T, 4, 4) the same for the right sole site.
+
+        Raises:
+            ParameterError: the targets are not both of shape (T, 4, 4) with T >= 1.
+        """
+        targets = self._batch_targets(trunk_to_left_sole, trunk_to_right_sole)
+        ticks = targets[0].shape[-1]
+        q = np.empty((self._chain.size, 2, ticks))
+        squared = np.zeros((2, ticks))
+        iterations = np.zeros(ticks, dtype=int)
+        keys = np.unique(np.r_[np.arange(0, ticks, BATCH_KEYFRAME_STRIDE), ticks - 1])
+        q[..., keys] = self._chain_seed
+        self._iterate_batch(q, targets, keys, squared, iterations)
+        between = np.setdiff1d(np.arange(ticks), keys)
+        q[..., between] = np.clip(_interpolate(q, keys, between), self._chain_min, self._chain_max)
+        self._iterate_batch(q, targets, between, squared, iterations)
+        return BatchIKResult(
+            q=self._leg_angles(q),
+            position_error=np.sqrt(squared[0]),
+            rotation_error=np.sqrt(squared[1]),
+            iterations=iterations,
+        )
+
+    def sole_poses_batch(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(T, 4, 4) poses of the left and the right sole site in the trunk frame at angles `q`.
+
+        The numpy forward kinematics `solve_batch` iterates on (MuJoCo's to round-off), public
+        so that it can be checked and reused; it does not touch the solver's warm start.
+
+        Args:
+            q: (T, n_left + n_right) leg joint angles [rad], in leg order.
+        """
+        pos, rot, *_ = _chain_forward(self._chain, self._chain_angles(q))
+        poses = np.zeros((pos.shape[-1], 2, 4, 4))
+        poses[..., :3, :3] = np.moveaxis(rot, (0, 1), (-2, -1)).swapaxes(0, 1)
+        poses[..., :3, 3] = np.moveaxis(pos, 0, -1).swapaxes(0, 1)
+        poses[..., 3, 3] = 1.0
+        return poses[:, 0], poses[:, 1]
+
+    def _init_batch(self) -> None:
+        """Constants of `solve_batch`: the legs' `_BatchChain` and the step's terms on it.
+
+        The batch works on chain angles (n, 2, T): per leg its joints from the trunk down,
+        padding included (seed 0, no limits). Flattened leg by leg, (2 n,) also indexes the
+        rows of the reduced-coordinate map ``T``.
+        """
+        trunk = self.model.body(self.robot.trunk_body).id
+        chain = _batch_chain(self.model, trunk, self._site_ids)
+        address = chain.address.ravel()
+        real = address >= 0
+        position = {int(a): i for i, a in enumerate(address) if a >= 0}
+
+        def gather(values: np.ndarray, padding: float) -> np.ndarray:
+            out = np.full((address.size, *values.shape[1:]), padding)
+            out[real] = values[address[real]]
+            return out
+
+        def per_joint(values: np.ndarray, padding: float) -> np.ndarray:
+            return gather(values, padding).reshape(2, -1).T[..., None]
+
+        self._chain = chain
+        self._chain_seed = per_joint(self._seed, 0.0)
+        self._chain_min = per_joint(self._q_min, -np.inf)
+        self._chain_max = per_joint(self._q_max, np.inf)
+        self._leg_from_chain = np.array([position[int(a)] for a in self._qpos_adr])
+        self._chain_expand = gather(self._expand, 0.0)
+        self._chain_offset = gather(self._q_offset, 0.0)
+        self._chain_independent = np.array([position[int(i)] for i in self._independent])
+        self._batch_weights = np.ones((6, 1, 1))
+        self._batch_weights[5] = self.yaw_weight if self.couplings else 1.0
+
+    def _chain_angles(self, q: np.ndarray) -> np.ndarray:
+        """(n, 2, T) chain angles of (T, n_left + n_right) leg angles (padding at its seed 0)."""
+        q = np.asarray(q, dtype=float)
+        if q.ndim != 2 or q.shape[1] != len(self._leg_from_chain):
+            raise ParameterError(
+                f"leg angles must be of shape (T, {len(self._leg_from_chain)}), got {q.shape}"
+            )
+        flat = np.zeros((len(q), self._chain_seed.size))
+        flat[:, self._leg_from_chain] = q
+        return flat.reshape(len(q), 2, -1).T
+
+    def _leg_angles(self, q: np.ndarray) -> np.ndarray:
+        """(T, n_left + n_right) leg angles of (n, 2, T) chain angles."""
+        return q.T.reshape(q.shape[-1], -1)[:, self._leg_from_chain]
+
+    @staticmethod
+    def _batch_targets(left: np.ndarray, right: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(3, 2, T) target positions and (3, 3, 2, T) rotations of two (T, 4, 4) arrays."""
+        left, right = np.asarray(left, dtype=float), np.asarray(right, dtype=float)
+        if left.ndim != 3 or left.shape[1:] != (4, 4) or right.shape != left.shape or not left.size:
+            raise ParameterError(
+                "solve_batch needs two (T, 4, 4) target arrays with T >= 1, got shapes "
+                f"{left.shape} and {right.shape}"
+            )
+        poses = np.stack((left, right)).transpose(2, 3, 0, 1)
+        return np.ascontiguousarray(poses[:3, 3]), np.ascontiguousarray(poses[:3, :3])
+
+    def _iterate_batch(
+        self,
+        q: np.ndarray,
+        targets: tuple[np.ndarray, np.ndarray],
+        ticks: np.ndarray,
+        squared: np.ndarray,
+        iterations: np.ndarray,
+    ) -> None:
+        """Newton steps on the ticks `ticks` of `q` (in place), each until `solve` would stop.
+
+        A tick stops once within both tolerances, after `iterations` steps, or (with
+        couplings) once a step moved no joint by more than `step_tolerance`; only the open ticks
+        are stepped. Writes the ticks' squared errors into `squared` (2, T) and their step
+        counts into `iterations` (T,).
+        """
+        step = self._batch_step_reduced if self.couplings else self._batch_step
+        stalled = self.step_tolerance if self.couplings else -math.inf
+        tolerance = np.array([[self.position_tolerance], [self.rotation_tolerance]]) ** 2
+        active = ticks
+        # np.take and compress keep the tick axis contiguous (fancy indexing would not).
+        target_pos, target_rot = (np.take(target, active, axis=-1) for target in targets)
+        angles = np.take(q, active, axis=-1)
+        kinematics = _chain_forward(self._chain, angles)
+        error, errors = _pose_errors(kinematics, target_pos, target_rot)
+        moved = np.full(len(active), np.inf)
+        for iteration in range(self.iterations + 1):
+            squared[:, active] = errors
+            still = (errors > tolerance).any(axis=0) & (moved > stalled)
+            if iteration == self.iterations or not still.any():
+                return
+            if not still.all():
+                active, angles, target_pos, target_rot, error = (
+                    a.compress(still, axis=-1)
+                    for a in (active, angles, target_pos, target_rot, error)
+                )
+                kinematics = tuple(a.compress(still, axis=-1) for a in kinematics)
+            angles, moved = step(angles, kinematics, error)
+            q[..., active] = angles
+            iterations[active] += 1
+            kinematics = _chain_forward(self._chain, angles)
+            error, errors = _pose_errors(kinematics, target_pos, target_rot)
+
+    def _batch_step(
+        self, q: np.ndarray, kinematics: tuple[np.ndarray, ...], error: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """`_newton_step` on a batch of chain angles (n, 2, m), with `error` (6, 2, m).
+
+        Without couplings ``JᵀJ`` is block-diagonal (a sole moves only with its own leg's
+        joints), so each leg's n x n block is solved on its own; the damping ``μ`` is that of
+        the whole step, from both soles' error.
+
+        Returns:
+            The clipped new angles and, as the step size is not measured, inf per tick.
+        """
+        jacobian = _chain_jacobian(self._chain, kinematics)
+        posture = self.posture_cost**2
+        damping = posture + self.damping + self.lm_damping * np.einsum("rlm,rlm->m", error, error)
+        hessian = np.einsum("rilm,rklm->iklm", jacobian, jacobian)
+        diagonal = np.arange(self._chain.size)
+        hessian[diagonal, diagonal] += damping
+        gradient = np.einsum("rilm,rlm->ilm", jacobian, error) + posture * (self._chain_seed - q)
+        step = _cholesky_solve(hessian, gradient)
+        return np.clip(q + step, self._chain_min, self._chain_max), np.full(q.shape[-1], np.inf)
+
+    def _batch_step_reduced(
+        self, q: np.ndarray, kinematics: tuple[np.ndarray, ...], error: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """`_newton_step_reduced` on a batch, both soles weighted equally (no support sole).
+
+        Returns:
+            The new chain angles (n, 2, m) and each tick's largest step before clipping.
+        """
+        rot = kinematics[1]
+        size, ticks = self._chain.size, q.shape[-1]
+        jacobian = _chain_jacobian(self._chain, kinematics)
+        # Rotation rows in the sole frame (as mink's FrameTask), where z is the sole normal.
+        sole_jacobian = np.einsum("jilm,jklm->iklm", rot, jacobian[3:])
+        sole_error = np.einsum("jilm,jlm->ilm", rot, error[3:])
+        jacobian = np.concatenate((jacobian[:3], sole_jacobian)) * self._batch_weights[:, None]
+        error = np.concatenate((error[:3], sole_error)) * self._batch_weights
+        # (m, 12, 2 n): each sole's rows see only its own leg's columns.
+        full = np.zeros((ticks, 2, 6, 2, size))
+        full[:, 0, :, 0] = jacobian[..., 0, :].transpose(2, 0, 1)
+        full[:, 1, :, 1] = jacobian[..., 1, :].transpose(2, 0, 1)
+        reduced = full.reshape(ticks, 12, 2 * size) @ self._chain_expand
+        error = error.transpose(2, 1, 0).reshape(ticks, 12)
+        posture = self.posture_cost**2
+        damping = posture + self.damping + self.lm_damping * np.einsum("ms,ms->m", error, error)
+        hessian = np.swapaxes(reduced, -1, -2) @ reduced
+        hessian += damping[:, None, None] * self._metric
+        gradient = (error[:, None] @ reduced)[:, 0]
+        gradient += posture * (self._leg_major(self._chain_seed - q) @ self._chain_expand)
+        step = np.linalg.solve(hessian, gradient[..., None])[..., 0]
+        z = self._leg_major(q)[:, self._chain_independent] + step
+        z = np.clip(z, self._z_min, self._z_max)
+        flat = self._chain_offset + z @ self._chain_expand.T
+        return flat.reshape(ticks, 2, size).T, np.abs(step).max(axis=-1)
+
+    @staticmethod
+    def _leg_major(q: np.ndarray) -> np.ndarray:
+        """(m, 2 n) of chain angles (n, 2, m): left leg's chain joints, then the right's."""
+        return q.T.reshape(q.shape[-1], -1)
+
     def _squared_errors(self) -> tuple[float, float]:
         """Fill `self._error`; return the largest squared position [m²] and rotation [rad²] error.
 
@@ -762,3 +1174,148 @@ def _site_jacobians(
     mujoco.mj_comPos(model, data)
     for i, site in enumerate(site_ids):
         mujoco.mj_jacSite(model, data, out[6 * i : 6 * i + 3], out[6 * i + 3 : 6 * i + 6], site)
+
+
+def _matmul3(first: np.ndarray, second: np.ndarray) -> np.ndarray:
+    """Batched ``first @ second`` of (3, 3, ...) matrices, or of a matrix and a (3, ...) vector."""
+    if second.ndim < first.ndim:
+        return np.einsum("ij...,j...->i...", first, second)
+    return np.einsum("ij...,jk...->ik...", first, second)
+
+
+def _cross3(first: np.ndarray, second: np.ndarray) -> np.ndarray:
+    """Batched cross product of (3, ...) vectors."""
+    a, b, c = first
+    x, y, z = second
+    return np.stack((b * z - c * y, c * x - a * z, a * y - b * x))
+
+
+def _chain_forward(chain: _BatchChain, q: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Batched forward kinematics of both legs at chain joint angles `q` (n, 2, m).
+
+    Returns:
+        Sole positions (3, 2, m) and rotations (3, 3, 2, m) in the trunk frame, and the joints'
+        frames (n, 3, 3, 2, m) and (n, 3, 2, m), which the Jacobian needs.
+    """
+    theta = q - chain.ref
+    sine, versine = np.sin(theta), 1.0 - np.cos(theta)
+    rot = np.broadcast_to(chain.root_rot, (3, 3, *q.shape[1:]))
+    pos = np.broadcast_to(chain.root_pos, (3, *q.shape[1:]))
+    joint_rots, joint_pos = [], []
+    for k, ((a0, a1, a2), (b0, b1, b2, b3)) in enumerate(
+        zip(chain.rot_terms, chain.pos_terms, strict=True)
+    ):
+        joint_rots.append(rot)
+        joint_pos.append(pos)
+        s, v = sine[k], versine[k]
+        pos = pos + _matmul3(rot, b0 + s * b1 + v * b2 + theta[k] * b3)
+        rot = _matmul3(rot, a0 + s * a1 + v * a2)
+    return pos, rot, np.stack(joint_rots), np.stack(joint_pos)
+
+
+def _chain_jacobian(chain: _BatchChain, kinematics: tuple[np.ndarray, ...]) -> np.ndarray:
+    """(6, n, 2, m) geometric Jacobians of the soles, from `_chain_forward`.
+
+    Column k of a leg is ``[z × (p_sole - p_k); z]`` for a hinge, ``[z; 0]`` for a slide (with
+    ``z`` the joint's axis and ``p_k`` a point on it): MuJoCo's world-aligned site Jacobian, here
+    in the trunk frame.
+    """
+    pos, _, joint_rots, joint_pos = kinematics
+    axes = np.einsum("kij...,kj...->ik...", joint_rots, chain.axis)
+    anchors = np.moveaxis(joint_pos, 0, 1) + np.einsum(
+        "kij...,kj...->ik...", joint_rots, chain.anchor
+    )
+    moment = _cross3(axes, pos[:, None] - anchors)
+    hinge = chain.hinge
+    return np.concatenate((hinge * moment + (1.0 - hinge) * axes, hinge * axes))
+
+
+def _rotation_vectors(rotation: np.ndarray) -> np.ndarray:
+    """(3, ...) rotation vectors of (3, 3, ...) rotations, as `mju_mat2Quat` + `mju_quat2Vel`.
+
+    The closed form ``angle / sin(angle) · vee(R - Rᵀ) / 2`` is exact and cheap away from π;
+    the rare rotations near π, whose axis it cannot resolve, go through MuJoCo one by one.
+    """
+    vee = 0.5 * np.stack(
+        (
+            rotation[2, 1] - rotation[1, 2],
+            rotation[0, 2] - rotation[2, 0],
+            rotation[1, 0] - rotation[0, 1],
+        )
+    )
+    sine = np.sqrt(np.einsum("i...,i...->...", vee, vee))
+    cosine = 0.5 * (rotation[0, 0] + rotation[1, 1] + rotation[2, 2] - 1.0)
+    scale = np.ones_like(sine)
+    np.divide(np.arctan2(sine, cosine), sine, out=scale, where=sine > SMALL_SINE)
+    vectors = vee * scale
+    quat, vector = np.empty(4), np.empty(3)
+    for index in zip(*np.nonzero(cosine < NEAR_PI_COSINE), strict=True):
+        mujoco.mju_mat2Quat(quat, np.ascontiguousarray(rotation[(..., *index)]).ravel())
+        mujoco.mju_quat2Vel(vector, quat, 1.0)
+        vectors[(..., *index)] = vector
+    return vectors
+
+
+def _pose_errors(
+    kinematics: tuple[np.ndarray, ...], target_pos: np.ndarray, target_rot: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """The sole errors of `LegIK._squared_errors`, batched.
+
+    Returns:
+        (6, 2, m) errors ``[target_pos - pos; rotation vector of target · rotᵀ]`` per sole,
+        and (2, m) the largest squared position [m²] and rotation [rad²] error of the two soles
+        per tick.
+    """
+    pos, rot = kinematics[:2]
+    rotation = _rotation_vectors(np.einsum("ij...,kj...->ik...", target_rot, rot))
+    error = np.concatenate((target_pos - pos, rotation))
+    squares = error * error
+    squared = np.stack((squares[:3].sum(axis=0), squares[3:].sum(axis=0)))
+    return error, squared.max(axis=1)
+
+
+def _interpolate(q: np.ndarray, keys: np.ndarray, between: np.ndarray) -> np.ndarray:
+    """Ticks `between` of `q` (..., T) by cubic Hermite interpolation of the ticks `keys`.
+
+    The tangent at a keyframe is the mean slope of its two intervals (one-sided at the ends),
+    as in a Catmull-Rom spline. A walk's joint trajectories are smooth, so this guess is off
+    by O(h⁴) against linear interpolation's O(h²), and most ticks then need only one Newton
+    step. `keys` is sorted and brackets every tick of `between`.
+    """
+    values = q[..., keys]
+    slopes = np.diff(values, axis=-1) / np.diff(keys)
+    tangents = np.concatenate(
+        (slopes[..., :1], 0.5 * (slopes[..., 1:] + slopes[..., :-1]), slopes[..., -1:]), axis=-1
+    )
+    right = np.searchsorted(keys, between)
+    left = right - 1
+    width = keys[right] - keys[left]
+    u = (between - keys[left]) / width
+    return (
+        (1.0 + 2.0 * u) * (1.0 - u) ** 2 * values[..., left]
+        + u * (1.0 - u) ** 2 * width * tangents[..., left]
+        + u**2 * (3.0 - 2.0 * u) * values[..., right]
+        + u**2 * (u - 1.0) * width * tangents[..., right]
+    )
+
+
+def _cholesky_solve(matrix: np.ndarray, vector: np.ndarray) -> np.ndarray:
+    """``matrix⁻¹ vector`` for symmetric positive definite (n, n, ...) matrices, (n, ...) vectors.
+
+    A Cholesky factorisation written out over the small n with the batch in the trailing
+    axes: a few dozen whole-batch numpy operations, cheaper than `np.linalg.solve`'s one LAPACK
+    call per tiny matrix. Only the lower triangle of the factor is read.
+    """
+    factor, x = matrix.copy(), vector.copy()
+    size = len(factor)
+    for j in range(size):
+        factor[j, j] = np.sqrt(factor[j, j])
+        factor[j + 1 :, j] /= factor[j, j]
+        factor[j + 1 :, j + 1 :] -= factor[j + 1 :, None, j] * factor[None, j + 1 :, j]
+    for j in range(size):  # L y = b
+        x[j] /= factor[j, j]
+        x[j + 1 :] -= factor[j + 1 :, j] * x[j]
+    for j in reversed(range(size)):  # Lᵀ x = y
+        x[j] /= factor[j, j]
+        x[:j] -= factor[j, :j] * x[j]
+    return x

@@ -166,12 +166,12 @@ class QuinticSpline:
         if derivative not in (0, 1, 2):
             raise ValueError(f"derivative must be 0, 1 or 2, got {derivative}")
         times = np.asarray(t, dtype=float)
-        clamped = np.clip(times, self._t_first, self._t_last)
+        clamped = np.minimum(np.maximum(times, self._t_first), self._t_last)
         starts = np.asarray(self._starts)
-        index = np.clip(np.searchsorted(starts, clamped, side="right") - 1, 0, len(starts) - 1)
+        # clamped >= starts[0], so the index is never negative (nor past the last polynomial).
+        index = np.searchsorted(starts, clamped, side="right") - 1
         tau = clamped - starts[index]
-        c = np.asarray(self._coeffs)[index]
-        c0, c1, c2, c3, c4, c5 = np.moveaxis(c, -1, 0)
+        c0, c1, c2, c3, c4, c5 = np.asarray(self._coeffs).T[:, index]
         if derivative == 0:
             return c0 + tau * (c1 + tau * (c2 + tau * (c3 + tau * (c4 + tau * c5))))
         if derivative == 1:
