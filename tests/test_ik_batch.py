@@ -9,16 +9,10 @@ import mujoco
 import numpy as np
 import pytest
 
+from qwalk.chain import chain_forward, chain_jacobian, rotation_vectors
 from qwalk.engine import WalkEngine
 from qwalk.errors import ParameterError
-from qwalk.ik import (
-    BatchIKResult,
-    IKResult,
-    LegIK,
-    _chain_forward,
-    _chain_jacobian,
-    _rotation_vectors,
-)
+from qwalk.ik import BatchIKResult, IKResult, LegIK
 from qwalk.robots import Robot, load_robot
 
 CONTROL_DT = 0.008  # [s] one control tick at 125 Hz
@@ -112,7 +106,7 @@ def test_batched_kinematics_equal_mujoco(name: str) -> None:
     for batched, reference in zip(ik.sole_poses_batch(q), _mujoco_soles(ik, q), strict=True):
         np.testing.assert_allclose(batched, reference, rtol=0.0, atol=FK_TOL)
     # The Jacobian the batch steps with equals MuJoCo's site Jacobian (`sole_jacobian`).
-    jacobian = _chain_jacobian(ik._chain, _chain_forward(ik._chain, ik._chain_angles(q)))
+    jacobian = chain_jacobian(ik._chain, chain_forward(ik._chain, ik._chain_angles(q)))
     size = ik._chain.size
     for tick in range(len(q)):
         chain = np.zeros((12, 2 * size))
@@ -231,5 +225,5 @@ def test_rotation_vectors_equal_mujoco_also_near_pi() -> None:
         mujoco.mju_quat2Mat(rotation.reshape(9), quat)
         mujoco.mju_mat2Quat(quat, rotation.ravel())
         mujoco.mju_quat2Vel(vector, quat, 1.0)
-    vectors = _rotation_vectors(np.moveaxis(rotations, 0, -1))
+    vectors = rotation_vectors(np.moveaxis(rotations, 0, -1))
     np.testing.assert_allclose(vectors.T, expected, rtol=0.0, atol=1e-12)
