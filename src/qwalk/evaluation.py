@@ -53,8 +53,10 @@ FAST_STRIDE = 4
 stride of 2 measured 26 runs against 21, and agreed no better with the paper's ladder)."""
 
 PLAN_CHUNK = 750
-"""Ticks the open-loop controller plans at once (1 s at 125 Hz): long enough to amortise a
-batch, short enough that a robot that falls early wastes little planning."""
+"""Most ticks the open-loop controller plans at once: 6 s at 125 Hz, the longest segment of a
+run, so each segment is one batch. A batch has a fixed cost; 1 s chunks made a good fast trial
+9 % slower (4.24 s against 3.87 s). A robot that falls early wastes at most the rest of its
+segment's planning, and the first segments of a run last 1 s."""
 
 AIR_HEIGHT = 1.0
 """Trunk height of the steps in the air [m]: far from the floor for any robot here."""
