@@ -28,7 +28,8 @@ steps over the dip and finds 0.24 m/s, one increment and a millimetre per second
 def _comparable(result) -> dict:  # type: ignore[no-untyped-def]
     data = result.to_dict()
     data.pop("wall_seconds")
-    data.pop("controller_seconds")
+    data.pop("engine_seconds")
+    data.pop("ik_seconds")
     return data
 
 

@@ -128,8 +128,12 @@ def _raw_physics_us(robot: Robot, ticks: int = 500) -> float:
 def bench_trial(robot: str = "wolfgang", trials: int = 20, seed: int = 0) -> dict:
     """Wall seconds per trial: ``trials`` mmotpe trials in one process, and one good trial.
 
-    The good trial is the robot's default parameter set under both protocols. The projection of
-    the 1500-trial recipe assumes :data:`RECIPE_WORKERS` workers at the measured mean.
+    The good trial is the robot's default parameter set under both protocols. Its fast trial is
+    split per control tick into the engine, the IK and the rest (the physics rollout, the fall
+    checks and the resets between runs), against the bare ``mj_step`` cost of a tick. The
+    projection of the 1500-trial recipe assumes :data:`RECIPE_WORKERS` workers at the measured
+    mean of the ``trials`` mmotpe trials (mostly early, cheap ones: an optimistic figure; the
+    ``recipe`` section and a real study measure it).
     """
     from qwalk.evaluation import evaluate
     from qwalk.robots import load_robot
@@ -142,7 +146,8 @@ def bench_trial(robot: str = "wolfgang", trials: int = 20, seed: int = 0) -> dic
     raw_physics_us = _raw_physics_us(loaded)
     fast = good["fast"]
     ticks = fast.sim_seconds * 125.0
-    controller_us = fast.controller_seconds / ticks * 1e6
+    engine_us, ik_us = fast.engine_seconds / ticks * 1e6, fast.ik_seconds / ticks * 1e6
+    other_us = fast.wall_seconds / ticks * 1e6 - engine_us - ik_us
     wall, sim, _ = _timed_study(robot, "mmotpe", trials=trials, jobs=1, seed=seed)
     mean_trial = wall / trials
     return {
@@ -155,10 +160,12 @@ def bench_trial(robot: str = "wolfgang", trials: int = 20, seed: int = 0) -> dic
         "good_trial_paper_sim_s": good["paper"].sim_seconds,
         "good_trial_fast_sim_s": fast.sim_seconds,
         "good_trial_sim_s_per_wall_s": fast.sim_seconds / fast.wall_seconds,
-        "trial_controller_us_per_tick": controller_us,
-        "trial_other_us_per_tick": fast.wall_seconds / ticks * 1e6 - controller_us,
+        "trial_engine_us_per_tick": engine_us,
+        "trial_ik_us_per_tick": ik_us,
+        "trial_physics_and_rest_us_per_tick": other_us,
         "raw_physics_us_per_tick": raw_physics_us,
-        "trial_controller_over_raw_physics": controller_us / raw_physics_us,
+        "trial_controller_over_physics": (engine_us + ik_us) / other_us,
+        "trial_controller_over_raw_physics": (engine_us + ik_us) / raw_physics_us,
         "projected_recipe_h": mean_trial * RECIPE_TRIALS / RECIPE_WORKERS / 3600.0,
     }
 

@@ -130,8 +130,10 @@ class EvaluationResult:
     runs: tuple[RunRecord, ...]
     sim_seconds: float
     wall_seconds: float
-    controller_seconds: float = 0.0
-    """Wall time of the walk controller (engine and IK) within `wall_seconds` [s]."""
+    engine_seconds: float = 0.0
+    """Wall time of the walk engine (and a stabilizer) within `wall_seconds` [s]."""
+    ik_seconds: float = 0.0
+    """Wall time of the leg IK within `wall_seconds` [s]."""
     reason: str = ""
 
     @property
@@ -172,8 +174,8 @@ class TrialRunner:
         )
         self.seed = seed
         self.sim_seconds = 0.0
-        self.controller_us = 0.0
-        """Wall time of the controller over all runs so far [µs]."""
+        self.engine_us = self.ik_us = 0.0
+        """Wall time of the engine and of the IK over all runs so far [µs]."""
         self._last_yaw = 0.0
         """Heading of the trunk at the last tick [rad]."""
         self._yaw_total = 0.0
@@ -263,7 +265,8 @@ class TrialRunner:
         while done < n:
             chunk = min(PLAN_CHUNK, n - done)
             actions, ik_errors = self.controller.plan(chunk, command)  # type: ignore[arg-type]
-            self.controller_us += (self.controller.engine_us + self.controller.ik_us) * chunk
+            self.engine_us += self.controller.engine_us * chunk
+            self.ik_us += self.controller.ik_us * chunk
             mujoco.mj_getState(model, data, self._state, _STATE)
             states, _ = self._rollout.rollout(
                 model,
@@ -285,7 +288,8 @@ class TrialRunner:
         for done in range(1, n + 1):
             observation = {**env.observation(), "command": command}
             env.data.ctrl[:] = controller.act(observation)
-            self.controller_us += controller.engine_us + controller.ik_us
+            self.engine_us += controller.engine_us
+            self.ik_us += controller.ik_us
             mujoco.mj_step(env.model, env.data, nstep=env.n_substeps)
             mujoco.mj_getState(env.model, env.data, state, _STATE)
             ik_error = np.array([controller.last_ik.position_error])  # type: ignore[union-attr]
@@ -489,6 +493,7 @@ def evaluate(
         runs=tuple(runs),
         sim_seconds=trial.sim_seconds,
         wall_seconds=time.perf_counter() - start,
-        controller_seconds=trial.controller_us / 1e6,
+        engine_seconds=trial.engine_us / 1e6,
+        ik_seconds=trial.ik_us / 1e6,
         reason="" if not standing.fell else f"not standing: {standing.reason}",
     )
