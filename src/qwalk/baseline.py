@@ -69,9 +69,7 @@ def write_baseline(robot_name: str, study_name: str, storage: str, out: Path) ->
 
     robot = load_robot(robot_name)
     study = load_existing_study(study_name, storage)
-    candidates = sorted(study.best_trials, key=trial_scalarized, reverse=True)[:CANDIDATES]
-    if not candidates:
-        candidates = [best_trial(study)]
+    candidates = _candidates(study.best_trials, trial_scalarized) or [best_trial(study)]
     scored = []
     for trial in candidates:
         params = trial_params(trial, robot)
@@ -105,6 +103,18 @@ def write_baseline(robot_name: str, study_name: str, storage: str, out: Path) ->
     _write_pareto_csv(study, out / "pareto.csv", trial_scalarized)
     _plot(study, out, trial_scalarized)
     return summary
+
+
+def _candidates(pareto: list, scalarized) -> list:  # type: ignore[type-arg, no-untyped-def]
+    """The `CANDIDATES` best Pareto trials by scalarization among those that walk every way.
+
+    The scalarization rewards a lopsided gait: a walk that cannot go forward at all but is fast
+    backwards and sideways can top it (on Wolfgang a study's best were such). A baseline is a
+    walk for a robot on a field, so it must walk in all four directions; only if no Pareto trial
+    does are all of them candidates.
+    """
+    walking = [trial for trial in pareto if all(value > 0.0 for value in trial.values)]
+    return sorted(walking or pareto, key=scalarized, reverse=True)[:CANDIDATES]
 
 
 def _write_pareto_csv(study, path: Path, scalarized) -> None:  # type: ignore[no-untyped-def]
