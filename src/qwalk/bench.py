@@ -171,9 +171,17 @@ def bench_trial(robot: str = "wolfgang", trials: int = 20, seed: int = 0) -> dic
 
 
 def bench_recipe(robot: str = "wolfgang", trials: int = 50, jobs: int = 2, seed: int = 0) -> dict:
-    """``trials`` recipe trials with ``jobs`` worker processes on one study: wall s per trial."""
+    """``trials`` recipe trials with ``jobs`` worker processes on one study: wall s per trial.
+
+    The first trials of a study are cheaper than its mean (most random start-up sets fall at
+    once), so the projection from them is a lower bound. Where the robot has a committed
+    baseline (``studies/<robot>/summary.yaml``), its measured wall time and trial count are
+    reported beside it: the real recipe, not a projection.
+    """
+    from qwalk.baseline import STUDIES, Summary
+
     wall, sim, final = _timed_study(robot, "recipe", trials=trials, jobs=jobs, seed=seed)
-    return {
+    figures = {
         "robot": robot,
         "trials": trials,
         "jobs": jobs,
@@ -184,6 +192,12 @@ def bench_recipe(robot: str = "wolfgang", trials: int = 50, jobs: int = 2, seed:
         "sim_s_per_wall_s": sim / wall,
         "projected_recipe_h": wall / trials * RECIPE_TRIALS / 3600.0,
     }
+    summary_path = STUDIES / robot / "summary.yaml"
+    if summary_path.is_file():
+        summary = Summary.from_yaml(summary_path)
+        figures["committed_study_trials"] = summary.trials_complete + summary.trials_failed
+        figures["committed_study_wall_h"] = summary.wall_hours
+    return figures
 
 
 def _timed_study(robot: str, sampler: str, *, trials: int, jobs: int, seed: int) -> tuple:
