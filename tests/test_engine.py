@@ -403,6 +403,57 @@ def test_end_step_starts_the_next_half_step_from_the_current_pose() -> None:
     assert np.linalg.norm(trunk_after[:3, 3] - trunk[:3, 3]) < TRUNK_SPEED * DT
 
 
+def _mid_swing(cmd: tuple[float, float, float]) -> WalkEngine:
+    """An engine walking ``cmd`` for 1.5 s, then at 40 % of a half step (the foot in the air)."""
+    engine = WalkEngine()
+    run(engine, 1.5, cmd)
+    while not 0.4 * HALF <= engine.update(DT, cmd).half_step_time < 0.4 * HALF + DT:
+        pass
+    return engine
+
+
+def test_replan_step_moves_the_flying_foot_smoothly_to_the_new_target_in_time() -> None:
+    walk = (0.2, 0.0, 0.0)
+    engine, twin = _mid_swing(walk), _mid_swing(walk)
+    out = engine.output
+    assert out.state is WalkState.WALKING and not out.double_support
+    left_flies = not out.left_support
+    replan = (0.6, 0.1 if left_flies else -0.1, 0.0)  # longer and outwards
+    assert engine.replan_step(replan)
+    # Same position, velocity and acceleration as before the replan: after a short time h the
+    # poses differ only by the jerk's share, O(h³) (1e-8 at the trunk's 5e4 m/s³ towards its
+    # support apex, 30 ms ahead); a jump in velocity would show as O(h), in acceleration O(h²).
+    h = 1e-4
+    after, unchanged = engine.update(h, walk), twin.update(h, walk)
+    for a, b in zip(world_poses(engine, after), world_poses(twin, unchanged), strict=True):
+        assert np.abs(a - b).max() < 1e-7
+    # The half step ends when it would have, and the foot lands on the new footstep.
+    start_to_support = engine.start_to_support
+    ticks = 0
+    while engine.update(DT, walk).left_support == out.left_support:
+        ticks += 1
+        assert twin.update(DT, walk).left_support == out.left_support
+    assert twin.update(DT, walk).left_support != out.left_support
+    assert ticks * DT < 0.6 * HALF
+    support_to_landed = np.linalg.solve(start_to_support, engine.start_to_support)
+    side = 1.0 if left_flies else -1.0
+    step_x = replan[0] * HALF * PARAMS.x_speed_multiplier + PARAMS.x_bias
+    step_y = 2.0 * replan[1] * HALF * PARAMS.y_speed_multiplier
+    assert support_to_landed[:3, 3] == pytest.approx(
+        (step_x, side * PARAMS.foot_distance + step_y, 0.0), abs=1e-9
+    )
+
+
+def test_replan_step_only_acts_mid_swing_in_walking() -> None:
+    engine = WalkEngine()
+    assert not engine.replan_step((0.5, 0.0, 0.0))  # idle
+    run(engine, 1.5, (0.2, 0.0, 0.0))
+    while not engine.update(DT, (0.2, 0.0, 0.0)).double_support:
+        pass
+    assert engine.output.state is WalkState.WALKING
+    assert not engine.replan_step((0.5, 0.0, 0.0))
+
+
 # -- parameters and dt --------------------------------------------------------------------------
 
 

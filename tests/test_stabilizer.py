@@ -358,6 +358,48 @@ def test_stability_stop_pauses_on_a_strong_push_and_walks_on(wolfgang) -> None:
     assert info["base_pos"][0] - x_at_push > 0.3  # walked on after the pause
 
 
+def _steps_after_a_push(robot, config: StabilizerConfig) -> tuple[list[float], int]:
+    """Walk at 0.2 m/s and push 2 N·s from behind just after a half step has begun (at its
+    start the stabilizer has no offset yet). Returns the forward lengths [m] of the first two
+    steps after the push (the one under way first) and the number of mid-step replans."""
+    env = QuinticWalkEnv(robot)
+    controller = WalkController(robot, control_dt=env.dt, stabilizer=config)
+    obs, _ = env.reset(seed=0, options={"command": (0.2, 0.0, 0.0)})
+    trunk = env.model.body(robot.trunk_body).id
+    push_ticks = round(PUSH_DURATION / env.dt)
+    push_tick, support, steps = None, None, []
+    for tick in range(round(3.0 / env.dt)):
+        obs, _, fell, _, _ = env.step(controller.act(obs))
+        assert not fell
+        out, engine = controller.last_output, controller.engine
+        swing_begins = not out.double_support and out.phase % 0.5 < 0.05  # its first tenth
+        if push_tick is None and tick * env.dt > 2.0 and swing_begins:
+            push_tick, support = tick, engine.start_to_support
+        if push_tick is None:
+            continue
+        pushing = tick < push_tick + push_ticks
+        env.data.xfrc_applied[trunk, 0] = 2.0 / PUSH_DURATION if pushing else 0.0
+        if len(steps) < 2 and not np.array_equal(engine.start_to_support, support):
+            steps.append(float(np.linalg.solve(support, engine.start_to_support)[0, 3]))
+            support = engine.start_to_support
+    return steps, controller.stabilizer.replans
+
+
+def test_footstep_replan_answers_a_push_in_the_step_under_way(wolfgang) -> None:
+    params = wolfgang.default_params
+    planned = 0.2 * 0.5 / params.freq * params.x_speed_multiplier + params.x_bias
+    late, replans_off = _steps_after_a_push(
+        wolfgang, StabilizerConfig().replace({"footstep.replan": False})
+    )
+    early, replans = _steps_after_a_push(wolfgang, StabilizerConfig())
+    assert replans_off == 0 and replans > 0
+    # Without the replan the step under way lands where it was planned before the push and only
+    # the next one is lengthened; with it, the step under way already goes further.
+    assert late[0] == pytest.approx(planned, abs=1e-3)
+    assert late[1] > planned + 0.02
+    assert early[0] > planned + 0.01
+
+
 def test_stabilization_survives_larger_sideways_pushes(wolfgang) -> None:
     result = push_benchmark(wolfgang, trials=2, directions=("side",), resolution=0.2)
     side = result["impulse"]["side"]

@@ -160,7 +160,8 @@ class WalkController:
         start = time.perf_counter()
         cmd = (vx, vy, wz)
         if self.stabilizer is not None:
-            # Footstep adaptation: the engine reads the command at half-step boundaries only.
+            # Footstep adaptation: the engine reads the command at half-step boundaries only
+            # (a change in mid-swing the stabilizer passes on itself, by a replan).
             cmd = self.stabilizer.adapt_command(cmd, self.engine.params)
         output = self.engine.update(self.control_dt, cmd, stop=self.stop)
         target = output

@@ -8,7 +8,8 @@ current support sole (x forward, y left, z up, origin on the sole plane).
 Time. ``phase`` ∈ [0, 1) covers one walk cycle of two half steps and advances by ``dt·freq``. The
 left foot supports while ``phase < 0.5``, the right foot while ``phase >= 0.5``. Each half step
 lasts ``H = 1/(2·freq)`` and starts with ``double_support_ratio·H`` of double support. The splines
-are rebuilt at the start of every half step, so commands and parameter changes take effect there.
+are rebuilt at the start of every half step, so commands and parameter changes take effect there;
+:meth:`WalkEngine.replan_step` moves the current footstep mid-swing.
 
 Continuity. A new half step's splines start from the old ones' position, velocity and acceleration
 at the end of the old half step, re-expressed in the new support frame; the support frame is the
@@ -52,7 +53,7 @@ import numpy as np
 
 from qwalk.errors import ParameterError
 from qwalk.params import WalkParams
-from qwalk.splines import PoseSpline
+from qwalk.splines import MIN_INTERVAL, PoseSpline
 
 __all__ = ["WalkEngine", "WalkOutput", "WalkPlan", "WalkState"]
 
@@ -64,6 +65,9 @@ State6 = tuple[tuple[float, float, float], ...]
 
 Footstep = tuple[float, float, float, float]
 """A foot pose ``(x [m], y [m], z [m], yaw [rad])`` relative to the support sole."""
+
+_Knots = list[list[tuple[float, ...]]]
+"""Six knot lists (x, y, z, roll, pitch, yaw) of a :class:`~qwalk.splines.PoseSpline`."""
 
 
 class WalkState(IntEnum):
@@ -238,6 +242,29 @@ def _standing(p: WalkParams, support_sign: float) -> tuple[tuple[float, ...], tu
     return trunk, foot
 
 
+@dataclass(frozen=True, slots=True)
+class _StepPlan:
+    """What a stepping half step was built from, kept so that it can be built again for
+    another footstep (:meth:`WalkEngine.replan_step`)."""
+
+    params: WalkParams
+    state: WalkState
+    trunk_state: State6
+    foot_state: State6
+    last: Footstep
+
+
+def _join(knots: _Knots, t: float, state: State6) -> PoseSpline:
+    """The pose spline that starts at time ``t`` [s] from ``state`` (pos, vel, acc per axis) and
+    then follows the knots after ``t``: continuous up to the acceleration at ``t``."""
+    return PoseSpline.from_knots(
+        [
+            [(t, *start), *(knot for knot in axis if knot[0] > t + MIN_INTERVAL)]
+            for axis, start in zip(knots, state, strict=True)
+        ]
+    )
+
+
 _STEP_STATES = (
     WalkState.START_MOVEMENT,
     WalkState.START_STEP,
@@ -336,6 +363,7 @@ class WalkEngine:
         self._pause_requested = False
         self._time_paused = 0.0
         self._phase_rest = False
+        self._step_plan: _StepPlan | None = None
         trunk, foot = _standing(p, 1.0)
         self._hold(trunk, foot)
         # The start frame is the standing trunk on the ground: the left sole lies at
@@ -387,6 +415,33 @@ class WalkEngine:
         self._finish_half_step(self._t)
         self._t = 0.0
         self._output = self._evaluate()
+
+    def replan_step(self, cmd: tuple[float, float, float]) -> bool:
+        """Move the footstep of the current half step to that of ``cmd``, mid-swing.
+
+        The half step is built again from the state it started from, towards the footstep of
+        ``cmd`` (as if ``cmd`` had been given at its start), and the flying foot and the trunk
+        are joined to the new knots from their current position, velocity and acceleration: no
+        jump, and the foot lands on the new target at the half step's original end. So a push
+        in mid-swing is answered by this step, not the next one (footstep adaptation,
+        :class:`qwalk.stabilizer.FootstepConfig`).
+
+        Only in WALKING, after the double support and before the foot is put down; elsewhere
+        nothing changes. Returns whether the step was replanned.
+        """
+        plan = self._step_plan
+        if self._state is not WalkState.WALKING or plan is None or self._t < self._ds_end:
+            return False
+        p = plan.params
+        ds = p.double_support_ratio * 0.5 / p.freq
+        t_down = ds + (0.5 / p.freq - ds) * p.foot_put_down_phase
+        if self._t >= t_down:
+            return False
+        step = self._step_orders(p, (float(cmd[0]), float(cmd[1]), float(cmd[2])))
+        foot, trunk = self._step_knots(plan, self._footstep(p, step))
+        self._foot = _join(foot, self._t, self._foot.state(self._t))
+        self._trunk = _join(trunk, self._t, self._trunk.state(self._t))
+        return True
 
     def update(
         self,
@@ -468,7 +523,7 @@ class WalkEngine:
             if self._single_step:
                 self._single_step_stop = True
                 # Start with the support that lets the first real step go outwards.
-                goes_right = self._step_orders(self._params)[1] < 0.0
+                goes_right = self._step_orders(self._params, self._cmd)[1] < 0.0
                 self._phase = 0.5 if goes_right else 0.0
                 if (self._phase < 0.5) != self._left_support:
                     self._transition(WalkState.IDLE, self._t)
@@ -604,9 +659,10 @@ class WalkEngine:
         )
         self._ds_end = math.inf
 
-    def _step_orders(self, p: WalkParams) -> tuple[float, float, float]:
-        """The commanded step ``(step_x [m], step_y [m], step_yaw [rad])`` of one half step."""
-        vx, vy, wz = self._cmd
+    @staticmethod
+    def _step_orders(p: WalkParams, cmd: tuple[float, float, float]) -> tuple[float, float, float]:
+        """The step ``(step_x [m], step_y [m], step_yaw [rad])`` of one half step for ``cmd``."""
+        vx, vy, wz = cmd
         half = 0.5 / p.freq
         step_x = _clamp(vx * half * p.x_speed_multiplier + p.x_bias, p.max_step_x)
         step_y = _clamp(2.0 * vy * half * p.y_speed_multiplier + p.y_bias, p.max_step_y)
@@ -640,7 +696,22 @@ class WalkEngine:
         foot_state: State6,
         last: Footstep,
     ) -> None:
-        """Foot and trunk knots of a stepping half step (reference §2.3 and §2.4)."""
+        """The trajectories of a stepping half step towards the footstep of the command."""
+        in_place = state is WalkState.START_MOVEMENT or state is WalkState.STOP_STEP
+        step = (0.0, 0.0, 0.0) if in_place else self._step_orders(p, self._cmd)
+        plan = _StepPlan(p, state, trunk_state, foot_state, last)
+        foot, trunk = self._step_knots(plan, self._footstep(p, step))
+        self._foot = PoseSpline.from_knots(foot)
+        self._trunk = PoseSpline.from_knots(trunk)
+        ds = p.double_support_ratio * 0.5 / p.freq
+        self._ds_end = math.inf if state is WalkState.START_MOVEMENT else ds
+        self._step_plan = plan
+
+    @staticmethod
+    def _step_knots(plan: _StepPlan, target: Footstep) -> tuple[_Knots, _Knots]:
+        """Foot and trunk knots (six lists each) of a stepping half step that starts from
+        ``plan`` and puts the flying foot down at ``target`` (reference §2.3 and §2.4)."""
+        p, state = plan.params, plan.state
         half = 0.5 / p.freq
         period = 2.0 * half
         ds = p.double_support_ratio * half
@@ -648,15 +719,14 @@ class WalkEngine:
         start = state is WalkState.START_MOVEMENT or state is WalkState.START_STEP
         trunk_phase = p.first_step_trunk_phase if start else p.trunk_phase
         time_shift = -0.5 * half + 0.5 * ds + trunk_phase * half
-        in_place = state is WalkState.START_MOVEMENT or state is WalkState.STOP_STEP
-        nx, ny, nz, nyaw = self._footstep(p, (0.0, 0.0, 0.0) if in_place else self._step_orders(p))
-        lx, ly, _, lyaw = last
+        nx, ny, nz, nyaw = target
+        lx, ly, _, lyaw = plan.last
         if state is WalkState.START_MOVEMENT:
             # Double support for the whole half step: the foot stays, only the trunk shifts.
             ds, ss = half, 0.0
 
         # Flying foot.
-        fx, fy, fz, froll, fpitch, fyaw = foot_state
+        fx, fy, fz, froll, fpitch, fyaw = plan.foot_state
         t_down = ds + ss * p.foot_put_down_phase
         t_over = ds + ss * p.foot_put_down_phase * p.foot_overshoot_phase
         t_apex = ds + ss * p.foot_apex_phase
@@ -690,13 +760,11 @@ class WalkEngine:
         if state is not WalkState.START_MOVEMENT:
             foot_pitch.insert(1, (t_apex, p.foot_apex_pitch))
         foot_yaw = [(0.0, *fyaw), (ds, lyaw), (t_down, nyaw), (half, nyaw)]
-        self._foot = PoseSpline.from_knots(
-            [foot_x, foot_y, foot_z, foot_roll, foot_pitch, foot_yaw]
-        )
+        foot = [foot_x, foot_y, foot_z, foot_roll, foot_pitch, foot_yaw]
 
         # Trunk: apexes over the support foot at half+time_shift and over the next foot a
         # period later; the spline spans a full period but only [0, half] is used.
-        tx, ty, tz, troll, tpitch, tyaw = trunk_state
+        tx, ty, tz, troll, tpitch, tyaw = plan.trunk_state
         turn = abs(nyaw)
         support_x = (
             p.trunk_x_offset
@@ -745,10 +813,7 @@ class WalkEngine:
         trunk_roll.append((t_next, 0.0))
         trunk_pitch.append((t_next, pitch))
         trunk_yaw.append((t_next, nyaw, yaw_rate, 0.0))
-        self._trunk = PoseSpline.from_knots(
-            [trunk_x, trunk_y, trunk_z, trunk_roll, trunk_pitch, trunk_yaw]
-        )
-        self._ds_end = math.inf if state is WalkState.START_MOVEMENT else ds
+        return foot, [trunk_x, trunk_y, trunk_z, trunk_roll, trunk_pitch, trunk_yaw]
 
     # -- output ----------------------------------------------------------------------------
 

@@ -17,9 +17,10 @@ The open-loop engine (:mod:`qwalk.engine`) knows nothing of the robot's state. T
   contact (:meth:`qwalk.engine.WalkEngine.set_phase_rest`), at most ``max_rest`` seconds.
 - **Footstep adaptation.** The trunk's tip (fused-angle error and gyro rate) moves the next
   footstep like a capture point: :meth:`Stabilizer.adapt_command` adds a clipped offset to the
-  command, which the engine reads at the next half-step boundary; while the trunk tips, the
-  flying foot is turned level (:meth:`Stabilizer.flying_target`) so that it lands flat
-  (:class:`FootstepConfig`). The reference has no such part.
+  command, which the engine reads at the next half-step boundary; when the offset changes in
+  mid-swing, the step under way is replanned (:meth:`qwalk.engine.WalkEngine.replan_step`);
+  while the trunk tips, the flying foot is turned level (:meth:`Stabilizer.flying_target`) so
+  that it lands flat (:class:`FootstepConfig`). The reference has no such part.
 - **Stability stop.** Too much roll, pitch or angular velocity requests a pause
   (:meth:`qwalk.engine.WalkEngine.request_pause`): the walk stands in double support at the end
   of the step for ``pause_duration`` and then walks on. qwalk's PAUSED holds the pose (the
@@ -445,6 +446,14 @@ class FootstepConfig:
     :class:`~qwalk.engine.WalkEngine`). Nothing is added outside the stepping states (IDLE,
     PAUSED, START_MOVEMENT, STOP_MOVEMENT).
 
+    **Mid-step replan.** So far a push in mid-swing would be answered by the next step only,
+    a quarter second late. With ``replan`` on, whenever the offset has moved by more than
+    ``replan_threshold`` (on either axis) from the one the step under way was planned with,
+    before ``replan_max_phase`` of a WALKING half step, the stabilizer calls
+    :meth:`~qwalk.engine.WalkEngine.replan_step` with the adapted command: the flying foot
+    (and the trunk's plan) bends smoothly towards the new footstep and lands there at the
+    step's usual end.
+
     **Landing level.** A robot pushed from behind tips forward on the toes of its support foot;
     the IK places the flying foot relative to the trunk, so it swings tipped by as much, toe
     first, touches down early (the phase reset then cuts the step short) and on its toe. While a
@@ -456,11 +465,25 @@ class FootstepConfig:
 
     The defaults were tuned on Wolfgang walking at 0.2 m/s with small grids of
     :func:`qwalk.push.push_benchmark` on seeds 100-105 (apart from the benchmark's 0-19), 4-6
-    trials per direction. The push landscape is rough: neighbouring gains differ by up to
-    0.5 N·s, so the defaults are the best balance over the three directions, not an optimum.
-    In the 20-trial benchmark (seeds 0-19) the whole stabilizer with them survives 2.25 / 2.81
-    / 1.69 N·s from the front / back / side against 2.06 / 2.16 / 1.97 N·s without this part:
-    better from the front and behind, worse from the side.
+    trials per direction, the replan's on seeds 100-107 with 8 trials (figures below as front
+    / back / side, with ``level_gain_y`` still 0 unless said). The push landscape is rough:
+    neighbouring gains differ by up to 0.5 N·s, so the defaults are the best balance over the
+    three directions, not an optimum. In the 20-trial benchmark (seeds 0-19) the whole
+    stabilizer with them survives 2.81 / 2.88 / 2.25 N·s from the front / back / side (open
+    loop: 1.31 / 2.25 / 1.44); before the replan (and with ``level_gain_y`` 0) it survived
+    2.25 / 2.81 / 1.69, the replan alone gave 2.81 / 2.81 / 2.06, and without this part at
+    all 2.06 / 2.16 / 1.97 N·s.
+
+    From behind no setting tried with the replan went past about 3 N·s (seeds 100-107; the
+    defaults 2.95, and 3.02 with a pitch D of 0.015 or a ``replan_max_phase`` of 0.6): the trunk
+    folds forward at the hips (0.4-0.6 rad within half a second while the support sole stays
+    flat), the servos then tip the landed foot onto its toe, and the longest allowed step does
+    not catch up. Tried and worse or no better: ``rate_gain_x`` 0.05 / 0.08 (2.95 / 1.31),
+    ``max_x`` 0.15 (2.81), ``angle_gain_x`` 0.5 (2.60), ``level_gain_x`` 0.5 (2.46),
+    ``deadband_x`` 0.01 (2.88); and outside this part the pitch P 0.05 / 0.2 (2.95 / 2.81), a
+    PID output limit of 0.07 m (2.88), the orientation mode (P 0.5, D 0.05, limit 0.3 rad:
+    2.53), the stability stop (1.97), ``max_rest`` 0.1 s and a pressure ``min_phase`` of 0.45
+    (2.88 each), no phase reset (2.81).
 
     Attributes:
         active: adapt the footsteps at all. Default on.
@@ -488,10 +511,22 @@ class FootstepConfig:
         level_gain_x: fraction of the forward or backward tip by which the flying foot is
             levelled [0, 1]. Default 1: from behind 2.9 against 2.4 N·s with 0.5 and 2.3
             without (seeds 100-103).
-        level_gain_y: the same for the sideways tip [0, 1]. Default 0: levelling the roll
-            survived less from the side and the front.
+        level_gain_y: the same for the sideways tip [0, 1]. Default 0.5: with the replan it
+            survived 2.16 against 1.97 N·s from the side (seeds 100-115, 1.0 as much) and no
+            less from the front and behind (2.88 / 2.95, seeds 100-107); without the replan,
+            levelling the roll had survived less from the side and the front.
         level_deadband: tips below this are not levelled [rad]. Default 0.1: the normal walk
             (tip within ±0.1 rad) is left as it is; 0.05 and 0.15 survived no more, 0.2 less.
+        replan: move the footstep of the step under way when the offset changes
+            (:meth:`~qwalk.engine.WalkEngine.replan_step`). Default on: 2.88 / 2.88 / 2.16
+            against 2.25 / 2.81 / 1.88 N·s without. Keeping the trunk's plan and moving only
+            the foot survived less from behind (2.81 / 2.74 / 1.97).
+        replan_max_phase: no replan after this fraction of the half step [0, 1]. Default 0.7:
+            later the foot has too little time to go anywhere (0.85 survived the same as 0.7),
+            and 0.5 misses what the push shows after mid-swing (2.53 / 2.95 / 1.78).
+        replan_threshold: the change of the offset on either axis that replans [m]. Default
+            0.01, half the deadband: 0.005 survived less from the side (1.78), 0.02 and 0.04
+            less from the front and the side (2.81 / 2.88 / 1.97 and 2.53 / 2.95 / 1.88).
     """
 
     active: bool = True
@@ -504,11 +539,17 @@ class FootstepConfig:
     deadband_y: float = 0.02
     max_y: float = 0.08
     level_gain_x: float = 1.0
-    level_gain_y: float = 0.0
+    level_gain_y: float = 0.5
     level_deadband: float = 0.1
+    replan: bool = True
+    replan_max_phase: float = 0.7
+    replan_threshold: float = 0.01
 
     def __post_init__(self) -> None:
         _flag(self, "active")
+        _flag(self, "replan")
+        _number(self, "replan_max_phase", lo=0.0, hi=1.0)
+        _number(self, "replan_threshold", lo=0.0)
         for name in ("angle_gain_x", "rate_gain_x", "angle_gain_y", "rate_gain_y"):
             _number(self, name)
         for name in ("deadband_x", "max_x", "deadband_y", "max_y", "level_deadband"):
@@ -556,8 +597,11 @@ class StabilizerConfig:
           deadband_y: 0.02
           max_y: 0.08
           level_gain_x: 1.0
-          level_gain_y: 0.0
+          level_gain_y: 0.5
           level_deadband: 0.1
+          replan: true
+          replan_max_phase: 0.7
+          replan_threshold: 0.01
     """
 
     pid: PIDConfig = field(default_factory=PIDConfig)
@@ -783,6 +827,8 @@ class Stabilizer:
         step_offset: (x, y) footstep offset of the last tick [m], in the support frame
             (:class:`FootstepConfig`); :meth:`adapt_command` adds it to the next command.
         resets: number of phase resets fired since :meth:`reset`.
+        replans: number of mid-step footstep replans since :meth:`reset`
+            (:attr:`FootstepConfig.replan`).
         pauses: number of ticks since :meth:`reset` on which a pause was requested.
     """
 
@@ -825,8 +871,11 @@ class Stabilizer:
         self.last_error = (0.0, 0.0)
         self.last_correction = (0.0, 0.0)
         self.step_offset = (0.0, 0.0)
+        self._planned_offset = (0.0, 0.0)
+        self._last_time = 0.0
         self._level = (0.0, 0.0)
         self.resets = 0
+        self.replans = 0
         self.pauses = 0
 
     def update(
@@ -859,7 +908,12 @@ class Stabilizer:
             # or resumes after a pause.
             self.pitch_pid.reset()
             self.roll_pid.reset()
+        if state != self._last_state or output.half_step_time < self._last_time:
+            # A new half step: the engine planned it with the command of this tick, whose
+            # footstep offset is the one of the last tick.
+            self._planned_offset = self.step_offset
         self._last_state = state
+        self._last_time = output.half_step_time
         engine.set_phase_rest(cfg.phase_rest)
         self._filter_imu(observation, dt)
         self._phase_reset(engine, output, observation, dt, action)
@@ -868,6 +922,7 @@ class Stabilizer:
         support_to_trunk = output.support_to_trunk
         goal = fused_from_matrix(support_to_trunk[:3, :3])
         self._footstep(state, goal, measured, observation)
+        self._replan(engine, output, observation)
         if not cfg.pid.active or state in _HOLD_STATES:
             self.last_error = self.last_correction = (0.0, 0.0)
             return support_to_trunk
@@ -951,6 +1006,27 @@ class Stabilizer:
             _adapt(cfg.angle_gain_x * tip_x + cfg.rate_gain_x * rate_x, cfg.deadband_x, cfg.max_x),
             _adapt(cfg.angle_gain_y * tip_y + cfg.rate_gain_y * rate_y, cfg.deadband_y, cfg.max_y),
         )
+
+    def _replan(
+        self, engine: WalkEngine, output: WalkOutput, observation: Mapping[str, np.ndarray]
+    ) -> None:
+        """Move the current footstep (:meth:`~qwalk.engine.WalkEngine.replan_step`) when the
+        offset has changed by more than the threshold since the step was planned."""
+        cfg = self.config.footstep
+        if (
+            not (cfg.active and cfg.replan)
+            or output.state is not WalkState.WALKING
+            or output.double_support
+            or (output.phase % 0.5) / 0.5 > cfg.replan_max_phase
+        ):
+            return
+        (x, y), (planned_x, planned_y) = self.step_offset, self._planned_offset
+        if max(abs(x - planned_x), abs(y - planned_y)) <= cfg.replan_threshold:
+            return
+        vx, vy, wz = (float(c) for c in observation["command"])
+        if engine.replan_step(self.adapt_command((vx, vy, wz), engine.params)):
+            self._planned_offset = self.step_offset
+            self.replans += 1
 
     def _filter_imu(self, observation: Mapping[str, np.ndarray], dt: float) -> None:
         acc_y = float(observation["accelerometer"][1])
