@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import os
 import signal
 import subprocess
@@ -57,6 +58,10 @@ def test_optimize_runs_trials_and_a_second_run_adds_to_the_same_study(
     assert {"scalarized", "forward_runs", "turn_max_speed", "walk_params"} <= set(details)
 
 
+def _toy_objective(trial: optuna.Trial, objectives: int) -> list[float]:
+    return [trial.suggest_float("a", 0, 1) + trial.suggest_float("b", 0, 1)] * objectives
+
+
 def test_every_sampler_builds_and_the_scalarized_ones_are_single_objective(tmp_path: Path) -> None:
     for sampler in SAMPLERS:
         config = StudyConfig(
@@ -64,7 +69,11 @@ def test_every_sampler_builds_and_the_scalarized_ones_are_single_objective(tmp_p
         )
         study = create_study(config)
         assert len(study.directions) == (4 if config.multi_objective else 1), sampler
-        assert make_sampler(config) is not None
+        # A toy objective through the real sampler: each must sample (and import what it
+        # needs, e.g. the cmaes package) beyond its first trial.
+        toy = optuna.create_study(sampler=make_sampler(config), directions=study.directions)
+        toy.optimize(functools.partial(_toy_objective, objectives=len(study.directions)), 4)
+        assert [t.state for t in toy.trials] == [optuna.trial.TrialState.COMPLETE] * 4, sampler
     motpe = make_sampler(StudyConfig(robot="wolfgang", sampler="motpe"))
     assert motpe._n_startup_trials == MOTPE_STARTUP_TRIALS == 43
     assert motpe._multivariate is False
