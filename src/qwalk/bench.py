@@ -115,9 +115,11 @@ def _raw_physics_us(robot: Robot, ticks: int = 500) -> float:
     """µs of the bare ``mj_step`` substeps of one 125 Hz control tick: the floor of a trial."""
     import mujoco
 
+    from qwalk.envs import DEFAULT_CONTROL_HZ
+
     model = robot.make_model()
     data = mujoco.MjData(model)
-    substeps = round(1.0 / (125.0 * model.opt.timestep))
+    substeps = round(1.0 / (DEFAULT_CONTROL_HZ * model.opt.timestep))
     mujoco.mj_step(model, data, nstep=100)
     start = time.perf_counter()
     for _ in range(ticks):
@@ -135,7 +137,7 @@ def bench_trial(robot: str = "wolfgang", trials: int = 20, seed: int = 0) -> dic
     mean of the ``trials`` mmotpe trials (mostly early, cheap ones: an optimistic figure; the
     ``recipe`` section and a real study measure it).
     """
-    from qwalk.evaluation import evaluate
+    from qwalk.evaluation import ProtocolConfig, evaluate
     from qwalk.robots import load_robot
 
     loaded = load_robot(robot)
@@ -145,7 +147,7 @@ def bench_trial(robot: str = "wolfgang", trials: int = 20, seed: int = 0) -> dic
     }
     raw_physics_us = _raw_physics_us(loaded)
     fast = good["fast"]
-    ticks = fast.sim_seconds * 125.0
+    ticks = fast.sim_seconds * ProtocolConfig().control_hz
     engine_us, ik_us = fast.engine_seconds / ticks * 1e6, fast.ik_seconds / ticks * 1e6
     other_us = fast.wall_seconds / ticks * 1e6 - engine_us - ik_us
     wall, sim, _ = _timed_study(robot, "mmotpe", trials=trials, jobs=1, seed=seed)

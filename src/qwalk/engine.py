@@ -432,9 +432,8 @@ class WalkEngine:
         plan = self._step_plan
         if self._state is not WalkState.WALKING or plan is None or self._t < self._ds_end:
             return False
-        p = plan.params
-        ds = p.double_support_ratio * 0.5 / p.freq
-        t_down = ds + (0.5 / p.freq - ds) * p.foot_put_down_phase
+        p, ds = plan.params, self._ds_end
+        t_down = ds + (0.5 / p.freq - ds) * p.foot_put_down_phase  # as in _step_knots
         if self._t >= t_down:
             return False
         step = self._step_orders(p, (float(cmd[0]), float(cmd[1]), float(cmd[2])))
