@@ -133,7 +133,7 @@ def _ticks_to_sign_change(pid: PID, wind_seconds: float) -> int:
 
 
 def test_pid_anti_windup_unwinds_at_once() -> None:
-    gains = {"p": 0.0, "i": 1.0, "d": 0.0, "i_clamp": 0.5}
+    gains = {"p": 0.0, "i": 1.0, "d": 0.0, "i_clamp": 0.5, "limit": math.inf}
     with_antiwindup = PID(PIDGains(**gains, antiwindup=True))
     without = PID(PIDGains(**gains, antiwindup=False))
     # Integrating 1/s for 2 s: the clamped state unwinds in 0.5 s, the free one in 2 s.
@@ -143,14 +143,14 @@ def test_pid_anti_windup_unwinds_at_once() -> None:
 
 
 def test_pid_anti_windup_stops_integrating_at_the_output_limit() -> None:
-    pid = PID(PIDGains(p=0.0, i=1.0, i_clamp=10.0), output_limit=0.2)
+    pid = PID(PIDGains(p=0.0, i=1.0, i_clamp=10.0, limit=0.2))
     outputs = [pid.update(1.0, DT) for _ in range(500)]
     assert max(outputs) == pytest.approx(0.2)
     assert pid.integral == pytest.approx(0.2, abs=DT)
 
 
 def test_pid_terms_and_reset() -> None:
-    pid = PID(PIDGains(p=2.0, i=0.0, d=0.5))
+    pid = PID(PIDGains(p=2.0, i=0.0, d=0.5, limit=math.inf))
     assert pid.update(0.1, DT) == pytest.approx(0.2)  # no derivative on the first tick
     assert pid.update(0.2, DT) == pytest.approx(0.4 + 0.5 * 0.1 / DT)
     pid.reset()
@@ -323,7 +323,14 @@ def _half_steps_over_patch(robot, config: StabilizerConfig | None) -> tuple[list
 
 def test_phase_reset_shortens_a_step_that_lands_early(wolfgang) -> None:
     half = 0.5 / wolfgang.default_params.freq
-    only_reset = StabilizerConfig().replace({"pid.active": False, "stability_stop.active": False})
+    only_reset = StabilizerConfig().replace(
+        {
+            "pid.active": False,
+            "stability_stop.active": False,
+            "footstep.active": False,
+            "feedforward.active": False,
+        }
+    )
     open_loop, raised = _half_steps_over_patch(wolfgang, None)
     assert open_loop[raised] == pytest.approx(half, abs=0.01)
     with_reset, raised = _half_steps_over_patch(wolfgang, only_reset)
@@ -388,10 +395,11 @@ def _steps_after_a_push(robot, config: StabilizerConfig) -> tuple[list[float], i
 def test_footstep_replan_answers_a_push_in_the_step_under_way(wolfgang) -> None:
     params = wolfgang.default_params
     planned = 0.2 * 0.5 / params.freq * params.x_speed_multiplier + params.x_bias
-    late, replans_off = _steps_after_a_push(
-        wolfgang, StabilizerConfig().replace({"footstep.replan": False})
-    )
-    early, replans = _steps_after_a_push(wolfgang, StabilizerConfig())
+    # Without the feed-forward: it lands the swing foot a few ticks earlier, so that the phase
+    # reset ends the step a few millimetres short of its plan.
+    no_lead = StabilizerConfig().replace({"feedforward.active": False})
+    late, replans_off = _steps_after_a_push(wolfgang, no_lead.replace({"footstep.replan": False}))
+    early, replans = _steps_after_a_push(wolfgang, no_lead)
     assert replans_off == 0 and replans > 0
     # Without the replan the step under way lands where it was planned before the push and only
     # the next one is lengthened; with it, the step under way already goes further.
@@ -445,3 +453,86 @@ def test_footstep_offset_is_added_to_the_command_as_a_velocity() -> None:
     off.step_offset = (0.05, -0.02)
     command = (0.2, 0.0, 0.1)
     assert off.adapt_command(command, params) is command
+
+
+def _mid_swing(robot):
+    """An engine walking at 0.2 m/s, stopped mid-swing of a WALKING half step, and its output."""
+    engine = WalkEngine(robot.default_params)
+    for _ in range(1000):
+        out = engine.update(DT, (0.2, 0.0, 0.0))
+        if out.state is WalkState.WALKING and not out.double_support and out.phase % 0.5 > 0.3:
+            return engine, out
+    raise AssertionError("the engine never reached mid-swing")
+
+
+@pytest.mark.parametrize(("tip", "levelled"), [(0.05, 0.05), (-0.05, 0.0), (-0.15, -0.05)])
+def test_the_flying_foot_is_levelled_against_forward_tips_at_once(tip, levelled) -> None:
+    """Default deadbands: none forward (the walk itself never tips forward), 0.1 rad backward
+    (the walk itself tips back by up to 0.07 rad)."""
+    robot = load_robot("wolfgang")
+    engine, out = _mid_swing(robot)
+    goal = fused_from_matrix(out.support_to_trunk[:3, :3])
+    obs = {
+        "imu_quat": quat_from_fused(FusedAngles(goal.yaw, goal.pitch + tip, goal.roll, 1)),
+        "gyro": np.zeros(3),
+        "accelerometer": np.array((0.0, 0.0, 9.81)),
+        "foot_pressure": np.zeros(8),
+        "command": np.array((0.2, 0.0, 0.0)),
+    }
+    stabilizer = Stabilizer(StabilizerConfig().replace({"footstep.replan": False}), robot)
+    stabilizer.update(engine, out, obs, DT)
+    turned = stabilizer.flying_target(out)[:3, :3] @ out.support_to_flying[:3, :3].T
+    # A turn about the support frame's y axis by -levelled (toe up for a forward tip).
+    assert math.atan2(-turned[2, 0], turned[0, 0]) == pytest.approx(-levelled, abs=1e-9)
+
+
+def test_each_pid_has_its_own_output_limit() -> None:
+    config = StabilizerConfig()
+    assert (config.pid.pitch.limit, config.pid.roll.limit) == (0.034, 0.028)
+    pitch, roll = PID(config.pid.pitch), PID(config.pid.roll)
+    assert pitch.update(-1.0, DT) == pytest.approx(-0.034)
+    assert roll.update(1.0, DT) == pytest.approx(0.028)
+
+
+def test_feed_forward_leads_the_sagittal_joints_by_the_servo_lag(wolfgang) -> None:
+    stabilizer = Stabilizer(StabilizerConfig(), wolfgang)
+    first = np.zeros(len(wolfgang.actuator_joints))
+    assert stabilizer.feed_forward(first, DT) is first  # nothing to lead on the first tick
+    second = first + 0.01
+    sent = stabilizer.feed_forward(second, DT)
+    # Wolfgang's leg servos: damping 1.7 N·m·s/rad over kp 45 N·m/rad; gain 0.9.
+    lead = 0.9 * (1.7 / 45.0) * 0.01 / DT
+    led = {wolfgang.actuator_joints[i] for i in np.flatnonzero(sent != second)}
+    assert led == {
+        f"{side}{joint}" for side in "LR" for joint in ("HipPitch", "Knee", "AnklePitch")
+    }
+    np.testing.assert_allclose(sent[sent != second] - second[sent != second], lead)
+    off = Stabilizer(StabilizerConfig().replace({"feedforward.active": False}), wolfgang)
+    off.feed_forward(first, DT)
+    assert off.feed_forward(second, DT) is second
+
+
+def _sagittal_tracking_error(robot, config: StabilizerConfig) -> float:
+    """Mean |joint angle − IK target| [rad] of the sagittal leg joints over 3 s at 0.2 m/s."""
+    env = QuinticWalkEnv(robot)
+    controller = WalkController(robot, control_dt=env.dt, stabilizer=config)
+    legs = robot.leg_joints["left"] + robot.leg_joints["right"]
+    names = [f"{side}{joint}" for side in "LR" for joint in ("HipPitch", "Knee", "AnklePitch")]
+    in_legs = [legs.index(name) for name in names]
+    in_actuators = [robot.actuator_joints.index(name) for name in names]
+    obs, _ = env.reset(seed=0, options={"command": (0.2, 0.0, 0.0)})
+    errors = []
+    for tick in range(round(3.0 / env.dt)):
+        obs, *_ = env.step(controller.act(obs))
+        target = controller.last_ik.q[in_legs]
+        if tick * env.dt > 1.0:  # the start-up steps are over
+            errors.append(np.abs(obs["joint_pos"][in_actuators] - target).mean())
+    return float(np.mean(errors))
+
+
+def test_feed_forward_makes_the_legs_follow_their_targets_closer(wolfgang) -> None:
+    with_lead = _sagittal_tracking_error(wolfgang, StabilizerConfig())
+    without = _sagittal_tracking_error(
+        wolfgang, StabilizerConfig().replace({"feedforward.active": False})
+    )
+    assert with_lead < 0.8 * without

@@ -184,5 +184,6 @@ class WalkController:
         action = self._hold.copy()
         action[self._leg_index] = result.q
         if self.stabilizer is not None:
+            action = self.stabilizer.feed_forward(action, self.control_dt)
             self._last_action = action.copy()
         return action

@@ -499,7 +499,8 @@ def tune_pid(
     robot = _robot(robot)
     config = (base or StabilizerConfig()).replace({"pid.active": True, "pid.mode": mode})
     if mode == "orientation" and base is None:
-        config = config.replace({"pid.output_limit": ORIENTATION_OUTPUT_LIMIT})
+        limit = ORIENTATION_OUTPUT_LIMIT
+        config = config.replace({"pid.pitch.limit": limit, "pid.roll.limit": limit})
     start = time.perf_counter()
     grids: dict[str, list[dict[str, Any]]] = {}
     best: dict[str, dict[str, float]] = {}

@@ -21,6 +21,9 @@ The open-loop engine (:mod:`qwalk.engine`) knows nothing of the robot's state. T
   mid-swing, the step under way is replanned (:meth:`qwalk.engine.WalkEngine.replan_step`);
   while the trunk tips, the flying foot is turned level (:meth:`Stabilizer.flying_target`) so
   that it lands flat (:class:`FootstepConfig`). The reference has no such part.
+- **Servo feed-forward.** The sagittal leg joints' targets are sent ahead by the position
+  servos' own lag (:class:`FeedForwardConfig`), so that a swing leg stepping out after a push
+  reaches its footstep.
 - **Stability stop.** Too much roll, pitch or angular velocity requests a pause
   (:meth:`qwalk.engine.WalkEngine.request_pause`): the walk stands in double support at the end
   of the step for ``pause_duration`` and then walks on. qwalk's PAUSED holds the pose (the
@@ -53,6 +56,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal, NamedTuple
 
+import mujoco
 import numpy as np
 import yaml
 
@@ -69,6 +73,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "PID",
+    "FeedForwardConfig",
     "FootstepConfig",
     "FusedAngles",
     "ImuResetSource",
@@ -236,15 +241,16 @@ def _nested(obj: object, name: str, cls: type) -> None:
 class PIDGains:
     """Gains of one PID controller (``control_toolbox::Pid`` semantics).
 
-    ``u = p·e + clamp(I, ±i_clamp) + d·ė``, ``I = ∫ i·e dt``, then ``u`` is clamped to the
-    controller's output limit. Units: ``u`` is rad (orientation mode) or m (translation mode),
-    ``e`` is rad.
+    ``u = p·e + clamp(I, ±i_clamp) + d·ė``, ``I = ∫ i·e dt``, then ``u`` is clamped to
+    ``±limit``. Units: ``u`` is rad (orientation mode) or m (translation mode), ``e`` is rad.
 
     Attributes:
         p: proportional gain [u/rad].
         i: integral gain [u/(rad·s)].
         d: derivative gain [u·s/rad].
         i_clamp: bound of the integral term [u] (0: no integral action).
+        limit: bound of the output [u]; default 0.04 (m in translation mode: well inside the
+            reach of the IK).
         antiwindup: clamp the integral state itself to ``±i_clamp`` and stop integrating while
             the output saturates; without it the state keeps integrating and only its
             contribution is clamped, so it takes as long to unwind as it took to wind up.
@@ -254,12 +260,14 @@ class PIDGains:
     i: float = 0.0
     d: float = 0.0
     i_clamp: float = 0.0
+    limit: float = 0.04
     antiwindup: bool = True
 
     def __post_init__(self) -> None:
         for name in ("p", "i", "d"):
             _number(self, name)
         _number(self, "i_clamp", lo=0.0)
+        _number(self, "limit", lo=0.0)
         _flag(self, "antiwindup")
 
 
@@ -273,26 +281,29 @@ class PIDConfig:
             choice, "works pretty well"; on Wolfgang in MuJoCo its best gains survived
             larger pushes from the front than the best orientation gains, 2.7-3.1 against
             2.0 N·s in the ``tune_pid`` grid) or ``"orientation"`` (the paper era).
-        pitch: gains of the pitch controller. Default P 0.1 m/rad, D 0.01 m·s/rad, I 0: the
-            ``tune_pid`` grid on Wolfgang (seeds 100-102, apart from the benchmark's) put P 0.2
-            on top by 5 % but P 0.1 is as good from the back and keeps twice the margin to the
-            instability of D ≥ 0.02, where the walk rocks itself over with no push at all.
-            (The reference's P 0.0035 / D 0.004 move the trunk by millimetres only.) No I
-            term: a push is over before an integral could build up, and the goal pitch
-            differs from the measured one by a steady 0.05 rad that an integral would chase.
-        roll: gains of the roll controller. Default P 0.1 m/rad, D 0.02 m·s/rad: the best of
-            the roll grid (2.95 N·s from the side, against 1.6 without the PID); a higher P
-            without more D makes things worse (P 0.2, D 0.01: 1.0 N·s). The reference's are
-            0.
-        output_limit: bound of each output [m in translation mode, rad in orientation mode];
-            default 0.04 m: well inside the reach of the IK; 0.1 m survived no larger pushes.
+        pitch: gains of the pitch controller. Default P 0.1 m/rad, D 0.01 m·s/rad, I 0, limit
+            0.034 m: the ``tune_pid`` grid on Wolfgang (seeds 100-102, apart from the
+            benchmark's) put P 0.2 on top by 5 % but P 0.1 is as good from the back and keeps
+            twice the margin to the instability of D ≥ 0.02, where the walk rocks itself over
+            with no push at all. (The reference's P 0.0035 / D 0.004 move the trunk by
+            millimetres only.) No I term: a push is over before an integral could build up,
+            and the goal pitch differs from the measured one by a steady 0.05 rad that an
+            integral would chase. The limit (the search of :class:`FootstepConfig`; before it
+            0.04 for both controllers): pushed from behind, the PID moves the trunk back over
+            the support foot, which asks the already saturated ankle for more torque.
+        roll: gains of the roll controller. Default P 0.1 m/rad, D 0.028 m·s/rad, limit
+            0.028 m (the search; before it D 0.02, limit 0.04, the best of the roll grid:
+            2.95 N·s from the side, against 1.6 without the PID). A higher P without more D
+            makes things worse (P 0.2, D 0.01: 1.0 N·s). A lower limit helps from behind
+            (3.59 against 3.30 N·s at 0.02, seeds 100-119: the lateral correction disturbs the
+            fast steps after the push) but costs from the side (1.78 against 2.32 N·s); the
+            higher D wins back the side. The reference's gains are 0.
     """
 
     active: bool = True
     mode: str = "translation"
-    pitch: PIDGains = field(default_factory=lambda: PIDGains(p=0.1, d=0.01))
-    roll: PIDGains = field(default_factory=lambda: PIDGains(p=0.1, d=0.02))
-    output_limit: float = 0.04
+    pitch: PIDGains = field(default_factory=lambda: PIDGains(p=0.1, d=0.01, limit=0.034))
+    roll: PIDGains = field(default_factory=lambda: PIDGains(p=0.1, d=0.028, limit=0.028))
 
     def __post_init__(self) -> None:
         _flag(self, "active")
@@ -300,7 +311,6 @@ class PIDConfig:
             raise _FieldError("mode", f"must be one of {', '.join(PID_MODES)}, got {self.mode!r}")
         _nested(self, "pitch", PIDGains)
         _nested(self, "roll", PIDGains)
-        _number(self, "output_limit", lo=0.0)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -399,8 +409,10 @@ class StabilityStopConfig:
         pitch_limit: |pitch − goal pitch| [rad]; default 0.19 (reference).
         roll_rate_limit: |ω_x| of the gyro [rad/s]; default 5.7 (reference; a normal Wolfgang
             walk reaches 1.2).
-        pitch_rate_limit: |ω_y| of the gyro [rad/s]; default 1.3 (reference; a normal walk
-            reaches 0.5).
+        pitch_rate_limit: |ω_y| of the gyro [rad/s]; default 2.0. The reference's 1.3 is
+            above a walk without the feed-forward (0.5 rad/s, 0.64 in the first steps), but the
+            feed-forward rocks Wolfgang's trunk at up to 1.2 rad/s (1.66 in the first steps),
+            where 1.3 would pause the walk as it starts.
         pause_duration: how long the pause lasts [s]; set into the engine's ``WalkParams`` when
             a pause is requested. Default 1.0: enough for the trunk to settle after a push
             (about 0.5 s in simulation) without standing for the reference's 3 s.
@@ -410,7 +422,7 @@ class StabilityStopConfig:
     roll_limit: float = 0.4
     pitch_limit: float = 0.19
     roll_rate_limit: float = 5.7
-    pitch_rate_limit: float = 1.3
+    pitch_rate_limit: float = 2.0
     pause_duration: float = 1.0
 
     def __post_init__(self) -> None:
@@ -457,51 +469,47 @@ class FootstepConfig:
     **Landing level.** A robot pushed from behind tips forward on the toes of its support foot;
     the IK places the flying foot relative to the trunk, so it swings tipped by as much, toe
     first, touches down early (the phase reset then cuts the step short) and on its toe. While a
-    foot flies, its target orientation is therefore turned back by ``level_gain·tip`` beyond
-    ``level_deadband``, about the support frame (``R ← (Ry(tip_x)·Rx(−tip_y))ᵀ·R``): with gain 1
-    it lands flat on level ground. Its position is left alone (the pivot of the tip, the toe,
-    is not known from the IMU). On Wolfgang this and the step offset together raise the
-    survived push from behind; either alone does not.
+    foot flies, its target orientation is therefore turned back by ``level_gain·tip`` beyond a
+    deadband, about the support frame (``R ← (Ry(tip_x)·Rx(−tip_y))ᵀ·R``): with gain 1 it lands
+    flat on level ground. The deadband is one-sided in pitch: the normal walk tips back by up
+    to 0.07 rad (a steady offset from the goal pitch) but never forward, so a forward tip is
+    levelled from the first radian and a backward one only beyond 0.1 rad. Its position is left
+    alone: turning it about the support foot's toe or edge as well, or placing it in the support
+    frame measured from the joint encoders, survived less in every direction (the walk's own
+    lateral sway already moves the measured frame by 5 cm).
 
-    The defaults were tuned on Wolfgang walking at 0.2 m/s with small grids of
-    :func:`qwalk.push.push_benchmark` on seeds 100-105 (apart from the benchmark's 0-19), 4-6
-    trials per direction, the replan's on seeds 100-107 with 8 trials (figures below as front
-    / back / side, with ``level_gain_y`` still 0 unless said). The push landscape is rough:
-    neighbouring gains differ by up to 0.5 N·s, so the defaults are the best balance over the
-    three directions, not an optimum. In the 20-trial benchmark (seeds 0-19) the whole
-    stabilizer with them survives 2.81 / 2.88 / 2.25 N·s from the front / back / side (open
-    loop: 1.31 / 2.25 / 1.44); before the replan (and with ``level_gain_y`` 0) it survived
-    2.25 / 2.81 / 1.69, the replan alone gave 2.81 / 2.81 / 2.06, and without this part at
-    all 2.06 / 2.16 / 1.97 N·s.
-
-    From behind no setting tried with the replan went past about 3 N·s (seeds 100-107; the
-    defaults 2.95, and 3.02 with a pitch D of 0.015 or a ``replan_max_phase`` of 0.6): the trunk
-    folds forward at the hips (0.4-0.6 rad within half a second while the support sole stays
-    flat), the servos then tip the landed foot onto its toe, and the longest allowed step does
-    not catch up. Tried and worse or no better: ``rate_gain_x`` 0.05 / 0.08 (2.95 / 1.31),
-    ``max_x`` 0.15 (2.81), ``angle_gain_x`` 0.5 (2.60), ``level_gain_x`` 0.5 (2.46),
-    ``deadband_x`` 0.01 (2.88); and outside this part the pitch P 0.05 / 0.2 (2.95 / 2.81), a
-    PID output limit of 0.07 m (2.88), the orientation mode (P 0.5, D 0.05, limit 0.3 rad:
-    2.53), the stability stop (1.97), ``max_rest`` 0.1 s and a pressure ``min_phase`` of 0.45
-    (2.88 each), no phase reset (2.81).
+    **Tuning.** The first defaults came from small grids of :func:`qwalk.push.push_benchmark`
+    on Wolfgang at 0.2 m/s on seeds 100-107, apart from the benchmark's 0-19 (their figures are
+    in the attributes below, as front / back / side). The push landscape is rough: neighbouring
+    gains differ by up to 0.5 N·s, and a change in the third decimal can turn one of 20 trials
+    over. The one-sided level deadband, the feed-forward (:class:`FeedForwardConfig`) and the
+    PID's own output limits then made the gap from behind closable (figures in
+    :class:`StabilizerConfig`), and ``rate_gain_x``, ``angle_gain_y``, ``level_gain_y``, the two
+    PID limits, the roll D and the feed-forward gain were searched together: an Optuna TPE
+    search of 82 configs on seeds 100-119, scored by how many trials per direction survive 1.0×
+    and 1.1× the target of 1.5× the open loop. The defaults are the round centre of its best
+    trials; they were checked to reach the target in all trials of seeds 100-119 and 120-139
+    before the benchmark ran.
 
     Attributes:
         active: adapt the footsteps at all. Default on.
         angle_gain_x: forward step per rad of forward tip [m/rad]. Default 0.3: 0.5 survived
             about as much from behind but less from the front and the side; 0.8 walks itself
             over without a push (a step that feeds the tip back).
-        rate_gain_x: forward step per rad/s of forward tip rate [m·s/rad]. Default 0.02: the
-            gyro sees a push at once, the tip angle only a quarter step later, too late for the
-            step being planned; 0.04 and more survived less from the front.
+        rate_gain_x: forward step per rad/s of forward tip rate [m·s/rad]. Default 0.022 (the
+            search; before it 0.02): the gyro sees a push at once, the tip angle only a quarter
+            step later, too late for the step being planned; 0.04 and more survived less from
+            the front.
         deadband_x: forward and backward offsets below this are dropped [m]. Default 0.02: the
             normal walk's tip (−0.07 to −0.02 rad, a steady offset from the goal pitch) and
-            pitch rate (±0.45 rad/s) stay inside it.
+            pitch rate (±0.45 rad/s) stay inside it. Without it (0) the walk's own backward
+            tip shortens every step: commanded 0.2 m/s, it walks 0.18 instead of 0.22 m/s.
         max_x: bound of the forward offset [m]. Default 0.1 (about twice the step at 0.2 m/s,
             well inside the IK's reach); 0.14 survived no larger pushes.
-        angle_gain_y: lateral step per rad of sideways tip [m/rad]. Default 0.3: with the
-            step offset alone (no rate, no levelling) it survived 2.8 against 2.1 N·s from the
-            side (seeds 100-103); 0.5 was no better. With the default levelling, 0, 0.2 and 0.3
-            survive the same from the side (1.9 N·s, seeds 100-107).
+        angle_gain_y: lateral step per rad of sideways tip [m/rad]. Default 0.18 (the search,
+            whose best trials all lay between 0.15 and 0.21; before it 0.3): with the step
+            offset alone (no rate, no levelling) 0.3 survived 2.8 against 2.1 N·s from the side
+            (seeds 100-103); 0.5 was no better.
         rate_gain_y: lateral step per rad/s of sideways tip rate [m·s/rad]. Default 0: the gait
             itself rolls the trunk at up to ±1.5 rad/s, as fast as a push does, and 0.02
             survived less from the side.
@@ -510,13 +518,17 @@ class FootstepConfig:
         max_y: bound of the lateral offset [m]. Default 0.08 (half the foot distance).
         level_gain_x: fraction of the forward or backward tip by which the flying foot is
             levelled [0, 1]. Default 1: from behind 2.9 against 2.4 N·s with 0.5 and 2.3
-            without (seeds 100-103).
-        level_gain_y: the same for the sideways tip [0, 1]. Default 0.5: with the replan it
-            survived 2.16 against 1.97 N·s from the side (seeds 100-115, 1.0 as much) and no
-            less from the front and behind (2.88 / 2.95, seeds 100-107); without the replan,
-            levelling the roll had survived less from the side and the front.
-        level_deadband: tips below this are not levelled [rad]. Default 0.1: the normal walk
-            (tip within ±0.1 rad) is left as it is; 0.05 and 0.15 survived no more, 0.2 less.
+            without (seeds 100-103); 1.3 (over-levelling for the ankle's lag) survived less.
+        level_gain_y: the same for the sideways tip [0, 1]. Default 0.3 (the search; before
+            it 0.5, and levelling the roll fully survived less from the side).
+        level_deadband_forward: forward tips below this are not levelled [rad]. Default 0:
+            the walk never tips forward by itself. From behind, 3.23 against 2.88 N·s with the
+            0.1 of before (seeds 100-119), front and side no worse.
+        level_deadband_backward: backward tips below this are not levelled [rad]. Default
+            0.1: the normal walk tips back by up to 0.07 rad and is left as it is; 0 survived
+            less from the front (2.46 against 2.88 N·s) and the side (seeds 100-119).
+        level_deadband_y: sideways tips below this are not levelled [rad]. Default 0.1 (the
+            normal walk's roll error stays within ±0.1 rad).
         replan: move the footstep of the step under way when the offset changes
             (:meth:`~qwalk.engine.WalkEngine.replan_step`). Default on: 2.88 / 2.88 / 2.16
             against 2.25 / 2.81 / 1.88 N·s without. Keeping the trunk's plan and moving only
@@ -531,16 +543,18 @@ class FootstepConfig:
 
     active: bool = True
     angle_gain_x: float = 0.3
-    rate_gain_x: float = 0.02
+    rate_gain_x: float = 0.022
     deadband_x: float = 0.02
     max_x: float = 0.1
-    angle_gain_y: float = 0.3
+    angle_gain_y: float = 0.18
     rate_gain_y: float = 0.0
     deadband_y: float = 0.02
     max_y: float = 0.08
     level_gain_x: float = 1.0
-    level_gain_y: float = 0.5
-    level_deadband: float = 0.1
+    level_gain_y: float = 0.3
+    level_deadband_forward: float = 0.0
+    level_deadband_backward: float = 0.1
+    level_deadband_y: float = 0.1
     replan: bool = True
     replan_max_phase: float = 0.7
     replan_threshold: float = 0.01
@@ -552,10 +566,46 @@ class FootstepConfig:
         _number(self, "replan_threshold", lo=0.0)
         for name in ("angle_gain_x", "rate_gain_x", "angle_gain_y", "rate_gain_y"):
             _number(self, name)
-        for name in ("deadband_x", "max_x", "deadband_y", "max_y", "level_deadband"):
+        for name in ("deadband_x", "max_x", "deadband_y", "max_y"):
             _number(self, name, lo=0.0)
+        _number(self, "level_deadband_forward", lo=0.0)
+        _number(self, "level_deadband_backward", lo=0.0)
+        _number(self, "level_deadband_y", lo=0.0)
         _number(self, "level_gain_x", lo=0.0, hi=1.0)
         _number(self, "level_gain_y", lo=0.0, hi=1.0)
+
+
+@dataclass(frozen=True, kw_only=True)
+class FeedForwardConfig:
+    """Velocity feed-forward of the leg servos' lag, on the sagittal joints.
+
+    A position servo of gain ``kp`` whose motor brakes with a damping ``b`` (MuJoCo's joint
+    damping, the motor's back-EMF) follows a target moving at ``q̇`` a steady ``τ·q̇`` behind,
+    ``τ = b/kp``: on Wolfgang 38 ms, 0.15 rad at the 4 rad/s of a swing hip stepping out after a
+    push, so the flying foot lands centimetres short of the footstep the stabilizer chose. Each
+    tick the target is therefore sent ahead by ``gain·τ·Δq/dt``, ``Δq`` the change of the IK's
+    target since the last tick; ``τ`` is read per joint from the robot's model. Only the joints
+    whose axis is the trunk's y axis in the model's zero pose (hip pitch, knee, ankle pitch: the
+    sagittal plane, where the steps after a push from the front or behind are made) get it.
+
+    Attributes:
+        active: apply the feed-forward. Default on: it makes the sagittal leg joints follow
+            their targets closer in the normal walk as well, and from behind (seeds 100-119)
+            gain 0.5 survived 3.51 against 3.36 N·s on average and no less from the front and
+            the side.
+        gain: fraction of the lag sent ahead [0, 2]. Default 0.9 (the search of
+            :class:`FootstepConfig`, whose best trials lay between 0.8 and 0.95). On all leg
+            joints (the roll joints too) gain 0.5 survived less from the side (1.59 against
+            2.53 N·s, seeds 100-119): the walk's lateral sway is made by the hip and ankle roll
+            servos lagging, and leading them changes it.
+    """
+
+    active: bool = True
+    gain: float = 0.9
+
+    def __post_init__(self) -> None:
+        _flag(self, "active")
+        _number(self, "gain", lo=0.0, hi=2.0)
 
 
 _SECTIONS: dict[type, dict[str, type]] = {}
@@ -571,9 +621,8 @@ class StabilizerConfig:
         pid:
           active: true
           mode: translation          # or orientation
-          pitch: {p: 0.1, i: 0.0, d: 0.01, i_clamp: 0.0, antiwindup: true}
-          roll: {p: 0.1, i: 0.0, d: 0.02, i_clamp: 0.0, antiwindup: true}
-          output_limit: 0.04
+          pitch: {p: 0.1, i: 0.0, d: 0.01, i_clamp: 0.0, limit: 0.034, antiwindup: true}
+          roll: {p: 0.1, i: 0.0, d: 0.028, i_clamp: 0.0, limit: 0.028, antiwindup: true}
         phase_reset:
           pressure: {active: true, threshold: 10.0, min_phase: 0.6}
           effort: {active: false, threshold: 30.0, min_phase: 0.6}
@@ -584,36 +633,50 @@ class StabilizerConfig:
           roll_limit: 0.4
           pitch_limit: 0.19
           roll_rate_limit: 5.7
-          pitch_rate_limit: 1.3
+          pitch_rate_limit: 2.0
           pause_duration: 1.0
         footstep:
           active: true
           angle_gain_x: 0.3
-          rate_gain_x: 0.02
+          rate_gain_x: 0.022
           deadband_x: 0.02
           max_x: 0.1
-          angle_gain_y: 0.3
+          angle_gain_y: 0.18
           rate_gain_y: 0.0
           deadband_y: 0.02
           max_y: 0.08
           level_gain_x: 1.0
-          level_gain_y: 0.5
-          level_deadband: 0.1
+          level_gain_y: 0.3
+          level_deadband_forward: 0.0
+          level_deadband_backward: 0.1
+          level_deadband_y: 0.1
           replan: true
           replan_max_phase: 0.7
           replan_threshold: 0.01
+        feedforward:
+          active: true
+          gain: 0.9
+
+    With these defaults Wolfgang at 0.2 m/s survives 2.74 / 3.30 / 2.25 N·s from the front /
+    back / side in :func:`qwalk.push.push_benchmark` (seeds 0-19; open loop 1.31 / 2.25 /
+    1.44). The steps there, on the tuning seeds 100-119 (back / side / front, before the
+    search): the earlier defaults 2.88 / 2.16 / 2.88 N·s; the one-sided level deadband 3.23 /
+    2.46 / 2.88; with the feed-forward at gain 0.5 3.23 / 2.53 / 3.09; both PID limits 0.02
+    3.59 / 1.78 / 2.88, and the roll D 0.03 winning back the side, 3.43 / 2.16 / 2.88.
     """
 
     pid: PIDConfig = field(default_factory=PIDConfig)
     phase_reset: PhaseResetConfig = field(default_factory=PhaseResetConfig)
     stability_stop: StabilityStopConfig = field(default_factory=StabilityStopConfig)
     footstep: FootstepConfig = field(default_factory=FootstepConfig)
+    feedforward: FeedForwardConfig = field(default_factory=FeedForwardConfig)
 
     def __post_init__(self) -> None:
         _nested(self, "pid", PIDConfig)
         _nested(self, "phase_reset", PhaseResetConfig)
         _nested(self, "stability_stop", StabilityStopConfig)
         _nested(self, "footstep", FootstepConfig)
+        _nested(self, "feedforward", FeedForwardConfig)
 
     @property
     def phase_rest(self) -> bool:
@@ -633,6 +696,7 @@ class StabilizerConfig:
                 },
                 "stability_stop": {"active": False},
                 "footstep": {"active": False},
+                "feedforward": {"active": False},
             }
         )
 
@@ -726,6 +790,7 @@ _SECTIONS.update(
             "phase_reset": PhaseResetConfig,
             "stability_stop": StabilityStopConfig,
             "footstep": FootstepConfig,
+            "feedforward": FeedForwardConfig,
         },
         PIDConfig: {"pitch": PIDGains, "roll": PIDGains},
         PhaseResetConfig: {
@@ -770,13 +835,11 @@ class PID:
     """One PID controller with an integral clamp and optional anti-windup.
 
     Args:
-        gains: the :class:`PIDGains`.
-        output_limit: bound of the output ``|u|`` (``inf``: none).
+        gains: the :class:`PIDGains` (the output bound included).
     """
 
-    def __init__(self, gains: PIDGains, output_limit: float = math.inf) -> None:
+    def __init__(self, gains: PIDGains) -> None:
         self.gains = gains
-        self.output_limit = output_limit
         self.reset()
 
     def reset(self) -> None:
@@ -796,8 +859,7 @@ class PID:
             self.integral = max(-g.i_clamp, min(g.i_clamp, self.integral))
         i_term = max(-g.i_clamp, min(g.i_clamp, self.integral))
         raw = g.p * error + i_term + g.d * derivative
-        limit = self.output_limit
-        output = max(-limit, min(limit, raw))
+        output = max(-g.limit, min(g.limit, raw))
         if g.antiwindup and output != raw and (raw - output) * (self.integral - before) > 0:
             # Saturated and the integral would drive further into saturation: freeze it.
             self.integral = before
@@ -807,9 +869,39 @@ class PID:
 # --- stabilizer --------------------------------------------------------------------------------
 
 
-def _adapt(signal: float, deadband: float, limit: float) -> float:
-    """``signal`` less its part inside ``±deadband``, clipped to ``±limit``."""
-    value = signal - max(-deadband, min(deadband, signal))
+SAGITTAL_COSINE = 0.9
+"""A leg joint is sagittal when its axis is within 25° of the trunk's y axis (|cos| above this)
+in the model's zero pose."""
+
+
+def _sagittal_servo_lags(robot: Robot, model: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray]:
+    """Actuator indices of the sagittal leg joints driven by position servos, and each servo's
+    lag ``τ = damping / kp`` [s] (see :class:`FeedForwardConfig`)."""
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    trunk = data.xmat[model.body(robot.trunk_body).id].reshape(3, 3)
+    index, lag = [], []
+    for side in ("left", "right"):
+        for name in robot.leg_joints[side]:
+            joint = model.joint(name).id
+            actuator = robot.actuator_joints.index(name)
+            kp = float(model.actuator_gainprm[actuator, 0])
+            servo = model.actuator_biasprm[actuator, 1] == -kp and kp > 0.0
+            axis = trunk.T @ data.xaxis[joint]
+            if servo and abs(axis[1]) > SAGITTAL_COSINE:
+                index.append(actuator)
+                lag.append(float(model.dof_damping[model.jnt_dofadr[joint]]) / kp)
+    return np.array(index, dtype=int), np.array(lag)
+
+
+def _adapt(signal: float, deadband: float | tuple[float, float], limit: float) -> float:
+    """``signal`` less its part inside the deadband, clipped to ``±limit``.
+
+    ``deadband`` is its half width, or ``(below, above)`` for one that reaches ``below`` under 0
+    and ``above`` over it.
+    """
+    below, above = deadband if isinstance(deadband, tuple) else (deadband, deadband)
+    value = signal - max(-below, min(above, signal))
     return max(-limit, min(limit, value))
 
 
@@ -837,17 +929,25 @@ class Stabilizer:
             raise ParameterError(f"config must be a StabilizerConfig, got {type(config).__name__}")
         self.config = config
         self.robot = robot
-        limit = config.pid.output_limit
-        self.pitch_pid = PID(config.pid.pitch, limit)
-        self.roll_pid = PID(config.pid.roll, limit)
+        self.pitch_pid = PID(config.pid.pitch)
+        self.roll_pid = PID(config.pid.roll)
         actuators = robot.actuator_joints
         self._leg_index = {
             side: np.array([actuators.index(name) for name in robot.leg_joints[side]])
             for side in ("left", "right")
         }
         self._actuator_model: tuple[np.ndarray, ...] | None = None
+        model = (
+            robot.make_model()
+            if config.phase_reset.effort.active or config.feedforward.active
+            else None
+        )
+        self._lag_index, self._lag = (
+            _sagittal_servo_lags(robot, model)
+            if config.feedforward.active
+            else (np.zeros(0, dtype=int), np.zeros(0))
+        )
         if config.phase_reset.effort.active:
-            model = robot.make_model()
             force_range = np.where(
                 model.actuator_forcelimited[:, None].astype(bool),
                 model.actuator_forcerange,
@@ -874,6 +974,7 @@ class Stabilizer:
         self._planned_offset = (0.0, 0.0)
         self._last_time = 0.0
         self._level = (0.0, 0.0)
+        self._last_target: np.ndarray | None = None
         self.resets = 0
         self.replans = 0
         self.pauses = 0
@@ -980,6 +1081,20 @@ class Stabilizer:
         target[:3, :3] = tip.T @ target[:3, :3]
         return target
 
+    def feed_forward(self, action: np.ndarray, dt: float) -> np.ndarray:
+        """The joint targets ``action`` (actuator order) sent ahead by the servos' lag on the
+        sagittal leg joints (:class:`FeedForwardConfig`); ``action`` itself when that is off
+        or on the first tick."""
+        previous, self._last_target = self._last_target, action
+        if not self.config.feedforward.active or previous is None:
+            return action
+        index = self._lag_index
+        sent = action.copy()
+        sent[index] += (
+            self.config.feedforward.gain * self._lag * (action[index] - previous[index]) / dt
+        )
+        return sent
+
     # -- parts -------------------------------------------------------------------------------
 
     def _footstep(
@@ -999,8 +1114,9 @@ class Stabilizer:
         tip_x, rate_x = measured.pitch - goal.pitch, float(gyro[1])
         tip_y, rate_y = goal.roll - measured.roll, -float(gyro[0])
         self._level = (
-            cfg.level_gain_x * _adapt(tip_x, cfg.level_deadband, math.inf),
-            cfg.level_gain_y * _adapt(tip_y, cfg.level_deadband, math.inf),
+            cfg.level_gain_x
+            * _adapt(tip_x, (cfg.level_deadband_backward, cfg.level_deadband_forward), math.inf),
+            cfg.level_gain_y * _adapt(tip_y, cfg.level_deadband_y, math.inf),
         )
         self.step_offset = (
             _adapt(cfg.angle_gain_x * tip_x + cfg.rate_gain_x * rate_x, cfg.deadband_x, cfg.max_x),
