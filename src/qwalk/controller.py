@@ -37,7 +37,8 @@ class WalkController:
     others. Without a stabilizer the walk is open loop: only the command is read from the
     observation. With ``stabilizer`` (a :class:`~qwalk.stabilizer.StabilizerConfig`), a
     :class:`~qwalk.stabilizer.Stabilizer` corrects the engine's trunk pose from the IMU and drives
-    phase reset, phase rest and the stability stop between the engine and the IK.
+    phase reset, phase rest and the stability stop between the engine and the IK, and sends the
+    sagittal leg targets ahead by the servos' lag (its feed-forward) after it.
 
     Example::
 
