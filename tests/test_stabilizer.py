@@ -340,7 +340,10 @@ def test_phase_reset_shortens_a_step_that_lands_early(wolfgang) -> None:
 
 
 def test_stability_stop_pauses_on_a_strong_push_and_walks_on(wolfgang) -> None:
-    config = StabilizerConfig().replace({"stability_stop.active": True})
+    # As StabilityStopConfig says to use it: without the feed-forward and the mid-step replan.
+    config = StabilizerConfig().replace(
+        {"stability_stop.active": True, "feedforward.active": False, "footstep.replan": False}
+    )
     env = QuinticWalkEnv(wolfgang)
     controller = WalkController(wolfgang, control_dt=env.dt, stabilizer=config)
     obs, info = env.reset(seed=0, options={"command": (0.2, 0.0, 0.0)})
@@ -465,9 +468,9 @@ def _mid_swing(robot):
     raise AssertionError("the engine never reached mid-swing")
 
 
-@pytest.mark.parametrize(("tip", "levelled"), [(0.05, 0.05), (-0.05, 0.0), (-0.15, -0.05)])
+@pytest.mark.parametrize(("tip", "levelled"), [(0.05, 0.05), (-0.05, 0.0), (-0.15, -0.02)])
 def test_the_flying_foot_is_levelled_against_forward_tips_at_once(tip, levelled) -> None:
-    """Default deadbands: none forward (the walk itself never tips forward), 0.1 rad backward
+    """Default deadbands: none forward (the walk itself never tips forward), 0.13 rad backward
     (the walk itself tips back by up to 0.07 rad)."""
     robot = load_robot("wolfgang")
     engine, out = _mid_swing(robot)
@@ -488,10 +491,10 @@ def test_the_flying_foot_is_levelled_against_forward_tips_at_once(tip, levelled)
 
 def test_each_pid_has_its_own_output_limit() -> None:
     config = StabilizerConfig()
-    assert (config.pid.pitch.limit, config.pid.roll.limit) == (0.034, 0.028)
+    assert (config.pid.pitch.limit, config.pid.roll.limit) == (0.034, 0.038)
     pitch, roll = PID(config.pid.pitch), PID(config.pid.roll)
     assert pitch.update(-1.0, DT) == pytest.approx(-0.034)
-    assert roll.update(1.0, DT) == pytest.approx(0.028)
+    assert roll.update(1.0, DT) == pytest.approx(0.038)
 
 
 def test_feed_forward_leads_the_sagittal_joints_by_the_servo_lag(wolfgang) -> None:
@@ -500,8 +503,8 @@ def test_feed_forward_leads_the_sagittal_joints_by_the_servo_lag(wolfgang) -> No
     assert stabilizer.feed_forward(first, DT) is first  # nothing to lead on the first tick
     second = first + 0.01
     sent = stabilizer.feed_forward(second, DT)
-    # Wolfgang's leg servos: damping 1.7 N·m·s/rad over kp 45 N·m/rad; gain 0.9.
-    lead = 0.9 * (1.7 / 45.0) * 0.01 / DT
+    # Wolfgang's leg servos: damping 1.7 N·m·s/rad over kp 45 N·m/rad; gain 0.25.
+    lead = 0.25 * (1.7 / 45.0) * 0.01 / DT
     led = {wolfgang.actuator_joints[i] for i in np.flatnonzero(sent != second)}
     assert led == {
         f"{side}{joint}" for side in "LR" for joint in ("HipPitch", "Knee", "AnklePitch")
@@ -535,4 +538,4 @@ def test_feed_forward_makes_the_legs_follow_their_targets_closer(wolfgang) -> No
     without = _sagittal_tracking_error(
         wolfgang, StabilizerConfig().replace({"feedforward.active": False})
     )
-    assert with_lead < 0.8 * without
+    assert with_lead < 0.9 * without

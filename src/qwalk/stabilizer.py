@@ -291,19 +291,19 @@ class PIDConfig:
             integral would chase. The limit (the search of :class:`FootstepConfig`; before it
             0.04 for both controllers): pushed from behind, the PID moves the trunk back over
             the support foot, which asks the already saturated ankle for more torque.
-        roll: gains of the roll controller. Default P 0.1 m/rad, D 0.028 m·s/rad, limit
-            0.028 m (the search; before it D 0.02, limit 0.04, the best of the roll grid:
+        roll: gains of the roll controller. Default P 0.1 m/rad, D 0.017 m·s/rad, limit
+            0.038 m (the search; before it D 0.02, limit 0.04, the best of the roll grid:
             2.95 N·s from the side, against 1.6 without the PID). A higher P without more D
-            makes things worse (P 0.2, D 0.01: 1.0 N·s). A lower limit helps from behind
-            (3.59 against 3.30 N·s at 0.02, seeds 100-119: the lateral correction disturbs the
-            fast steps after the push) but costs from the side (1.78 against 2.32 N·s); the
-            higher D wins back the side. The reference's gains are 0.
+            makes things worse (P 0.2, D 0.01: 1.0 N·s). With a strong feed-forward a lower
+            limit helped from behind (3.59 against 3.30 N·s at 0.02, seeds 100-119: the
+            lateral correction disturbs the fast steps after the push) but cost from the side
+            (1.78 against 2.32 N·s). The reference's gains are 0.
     """
 
     active: bool = True
     mode: str = "translation"
     pitch: PIDGains = field(default_factory=lambda: PIDGains(p=0.1, d=0.01, limit=0.034))
-    roll: PIDGains = field(default_factory=lambda: PIDGains(p=0.1, d=0.028, limit=0.028))
+    roll: PIDGains = field(default_factory=lambda: PIDGains(p=0.1, d=0.017, limit=0.038))
 
     def __post_init__(self) -> None:
         _flag(self, "active")
@@ -399,6 +399,13 @@ class PhaseResetConfig:
 class StabilityStopConfig:
     """Pause the walk in double support when the trunk tips or turns too fast.
 
+    **Use it without the feed-forward and the mid-step replan.** With both on (the
+    defaults), the walk's restart from a pause after a 2 N·s push from behind tips Wolfgang
+    again within 0.1 s (roll rate 2.6 rad/s, pitch 0.2 rad off its goal), the stop pauses once
+    more, and the walk may not get going again within seconds; with
+    ``feedforward.active: false`` and ``footstep.replan: false`` it restarts cleanly. The
+    cause is not found yet.
+
     Attributes:
         active: default off, as in every shipped configuration of the reference. On Wolfgang
             in MuJoCo (with the default PID and phase reset, 5 trials) it raises the survived
@@ -409,10 +416,8 @@ class StabilityStopConfig:
         pitch_limit: |pitch − goal pitch| [rad]; default 0.19 (reference).
         roll_rate_limit: |ω_x| of the gyro [rad/s]; default 5.7 (reference; a normal Wolfgang
             walk reaches 1.2).
-        pitch_rate_limit: |ω_y| of the gyro [rad/s]; default 2.0. The reference's 1.3 is
-            above a walk without the feed-forward (0.5 rad/s, 0.64 in the first steps), but the
-            feed-forward rocks Wolfgang's trunk at up to 1.2 rad/s (1.66 in the first steps),
-            where 1.3 would pause the walk as it starts.
+        pitch_rate_limit: |ω_y| of the gyro [rad/s]; default 1.3 (reference; a normal walk
+            reaches 0.5, 0.53 with the default feed-forward).
         pause_duration: how long the pause lasts [s]; set into the engine's ``WalkParams`` when
             a pause is requested. Default 1.0: enough for the trunk to settle after a push
             (about 0.5 s in simulation) without standing for the reference's 3 s.
@@ -422,7 +427,7 @@ class StabilityStopConfig:
     roll_limit: float = 0.4
     pitch_limit: float = 0.19
     roll_rate_limit: float = 5.7
-    pitch_rate_limit: float = 2.0
+    pitch_rate_limit: float = 1.3
     pause_duration: float = 1.0
 
     def __post_init__(self) -> None:
@@ -484,32 +489,40 @@ class FootstepConfig:
     gains differ by up to 0.5 N·s, and a change in the third decimal can turn one of 20 trials
     over. The one-sided level deadband, the feed-forward (:class:`FeedForwardConfig`) and the
     PID's own output limits then made the gap from behind closable (figures in
-    :class:`StabilizerConfig`), and ``rate_gain_x``, ``angle_gain_y``, ``level_gain_y``, the two
-    PID limits, the roll D and the feed-forward gain were searched together: an Optuna TPE
-    search of 82 configs on seeds 100-119, scored by how many trials per direction survive 1.0×
-    and 1.1× the target of 1.5× the open loop. The defaults are the round centre of its best
-    trials; they were checked to reach the target in all trials of seeds 100-119 and 120-139
-    before the benchmark ran.
+    :class:`StabilizerConfig`). ``angle_gain_x``, ``rate_gain_x``, ``angle_gain_y``,
+    ``level_gain_y``, ``level_deadband_backward``, the two PID limits, the roll D and the
+    feed-forward gain were then searched together with Optuna's TPE, twice. The first search
+    (82 configs on seeds 100-119) left the feed-forward free and chose 0.9, which rocks the
+    walk (see :class:`FeedForwardConfig`); on the benchmark that config reached 3.30 N·s from
+    behind. The second (74 configs) bounded the gain to 0.7, dropped every config whose walk
+    rocks at over 0.8 rad/s, and scored each by the trials of seeds 100-139 that survive the
+    target of 1.5× the open loop in each direction, and of seeds 100-119 that survive 1.1×
+    it. The defaults are the round centre of its best configs, with the lateral gains of
+    before (see ``angle_gain_y``). Before the benchmark ran they were checked to reach the
+    target in every trial of seeds 100-159, in every direction, and to walk at the commanded
+    speed.
 
     Attributes:
         active: adapt the footsteps at all. Default on.
-        angle_gain_x: forward step per rad of forward tip [m/rad]. Default 0.3: 0.5 survived
-            about as much from behind but less from the front and the side; 0.8 walks itself
-            over without a push (a step that feeds the tip back).
-        rate_gain_x: forward step per rad/s of forward tip rate [m·s/rad]. Default 0.022 (the
-            search; before it 0.02): the gyro sees a push at once, the tip angle only a quarter
-            step later, too late for the step being planned; 0.04 and more survived less from
-            the front.
+        angle_gain_x: forward step per rad of forward tip [m/rad]. Default 0.25 (the search;
+            before it 0.3): 0.5 survived about as much from behind but less from the front and
+            the side; 0.8 walks itself over without a push (a step that feeds the tip back).
+        rate_gain_x: forward step per rad/s of forward tip rate [m·s/rad]. Default 0.035 (the
+            search; before it 0.02, which with the other defaults fails the target from behind
+            in 6 of 60 trials of seeds 100-159): the gyro sees a push at once, the tip angle
+            only a quarter step later, too late for the step being planned.
         deadband_x: forward and backward offsets below this are dropped [m]. Default 0.02: the
             normal walk's tip (−0.07 to −0.02 rad, a steady offset from the goal pitch) and
             pitch rate (±0.45 rad/s) stay inside it. Without it (0) the walk's own backward
             tip shortens every step: commanded 0.2 m/s, it walks 0.18 instead of 0.22 m/s.
         max_x: bound of the forward offset [m]. Default 0.1 (about twice the step at 0.2 m/s,
             well inside the IK's reach); 0.14 survived no larger pushes.
-        angle_gain_y: lateral step per rad of sideways tip [m/rad]. Default 0.18 (the search,
-            whose best trials all lay between 0.15 and 0.21; before it 0.3): with the step
-            offset alone (no rate, no levelling) 0.3 survived 2.8 against 2.1 N·s from the side
-            (seeds 100-103); 0.5 was no better.
+        angle_gain_y: lateral step per rad of sideways tip [m/rad]. Default 0.2: the second
+            search preferred 0.38 (with ``level_gain_y`` 0.7), but that steps sideways on every
+            step of the normal walk, whose roll error reaches ±0.1 rad, and slows it from 0.22
+            to 0.19 m/s; 0.2 keeps the speed and still reaches the target in every trial of
+            seeds 100-159. With the step offset alone (no rate, no levelling) 0.3 survived 2.8
+            against 2.1 N·s from the side (seeds 100-103).
         rate_gain_y: lateral step per rad/s of sideways tip rate [m·s/rad]. Default 0: the gait
             itself rolls the trunk at up to ±1.5 rad/s, as fast as a push does, and 0.02
             survived less from the side.
@@ -519,14 +532,16 @@ class FootstepConfig:
         level_gain_x: fraction of the forward or backward tip by which the flying foot is
             levelled [0, 1]. Default 1: from behind 2.9 against 2.4 N·s with 0.5 and 2.3
             without (seeds 100-103); 1.3 (over-levelling for the ankle's lag) survived less.
-        level_gain_y: the same for the sideways tip [0, 1]. Default 0.3 (the search; before
-            it 0.5, and levelling the roll fully survived less from the side).
+        level_gain_y: the same for the sideways tip [0, 1]. Default 0.3 (see
+            ``angle_gain_y``; before it 0.5, and levelling the roll fully survived less from
+            the side).
         level_deadband_forward: forward tips below this are not levelled [rad]. Default 0:
             the walk never tips forward by itself. From behind, 3.23 against 2.88 N·s with the
             0.1 of before (seeds 100-119), front and side no worse.
         level_deadband_backward: backward tips below this are not levelled [rad]. Default
-            0.1: the normal walk tips back by up to 0.07 rad and is left as it is; 0 survived
-            less from the front (2.46 against 2.88 N·s) and the side (seeds 100-119).
+            0.13 (the search; before it 0.1): the normal walk tips back by up to 0.07 rad and
+            is left as it is; 0 survived less from the front (2.46 against 2.88 N·s) and the
+            side (seeds 100-119).
         level_deadband_y: sideways tips below this are not levelled [rad]. Default 0.1 (the
             normal walk's roll error stays within ±0.1 rad).
         replan: move the footstep of the step under way when the offset changes
@@ -542,18 +557,18 @@ class FootstepConfig:
     """
 
     active: bool = True
-    angle_gain_x: float = 0.3
-    rate_gain_x: float = 0.022
+    angle_gain_x: float = 0.25
+    rate_gain_x: float = 0.035
     deadband_x: float = 0.02
     max_x: float = 0.1
-    angle_gain_y: float = 0.18
+    angle_gain_y: float = 0.2
     rate_gain_y: float = 0.0
     deadband_y: float = 0.02
     max_y: float = 0.08
     level_gain_x: float = 1.0
     level_gain_y: float = 0.3
     level_deadband_forward: float = 0.0
-    level_deadband_backward: float = 0.1
+    level_deadband_backward: float = 0.13
     level_deadband_y: float = 0.1
     replan: bool = True
     replan_max_phase: float = 0.7
@@ -590,18 +605,21 @@ class FeedForwardConfig:
 
     Attributes:
         active: apply the feed-forward. Default on: it makes the sagittal leg joints follow
-            their targets closer in the normal walk as well, and from behind (seeds 100-119)
-            gain 0.5 survived 3.51 against 3.36 N·s on average and no less from the front and
-            the side.
-        gain: fraction of the lag sent ahead [0, 2]. Default 0.9 (the search of
-            :class:`FootstepConfig`, whose best trials lay between 0.8 and 0.95). On all leg
-            joints (the roll joints too) gain 0.5 survived less from the side (1.59 against
-            2.53 N·s, seeds 100-119): the walk's lateral sway is made by the hip and ankle roll
-            servos lagging, and leading them changes it.
+            their targets closer in the normal walk as well (the mean tracking error falls by
+            18 %), and from behind (seeds 100-119) gain 0.5 survived 3.51 against 3.36 N·s on
+            average and no less from the front and the side.
+        gain: fraction of the lag sent ahead [0, 2]. Default 0.25 (the second search of
+            :class:`FootstepConfig`). The first search, free to choose, went to 0.9, which
+            reached 3.30 N·s from behind but doubles the normal walk's pitch rate (1.19 against
+            0.50 rad/s): the trunk rocks, and the stability stop's rate limit would fire as the
+            walk starts. At 0.25 the walk rocks at 0.53 rad/s. On all leg joints (the roll
+            joints too) gain 0.5 survived less from the side (1.59 against 2.53 N·s, seeds
+            100-119): the walk's lateral sway is made by the hip and ankle roll servos
+            lagging, and leading them changes it.
     """
 
     active: bool = True
-    gain: float = 0.9
+    gain: float = 0.25
 
     def __post_init__(self) -> None:
         _flag(self, "active")
@@ -622,7 +640,7 @@ class StabilizerConfig:
           active: true
           mode: translation          # or orientation
           pitch: {p: 0.1, i: 0.0, d: 0.01, i_clamp: 0.0, limit: 0.034, antiwindup: true}
-          roll: {p: 0.1, i: 0.0, d: 0.028, i_clamp: 0.0, limit: 0.028, antiwindup: true}
+          roll: {p: 0.1, i: 0.0, d: 0.017, i_clamp: 0.0, limit: 0.038, antiwindup: true}
         phase_reset:
           pressure: {active: true, threshold: 10.0, min_phase: 0.6}
           effort: {active: false, threshold: 30.0, min_phase: 0.6}
@@ -633,36 +651,37 @@ class StabilizerConfig:
           roll_limit: 0.4
           pitch_limit: 0.19
           roll_rate_limit: 5.7
-          pitch_rate_limit: 2.0
+          pitch_rate_limit: 1.3
           pause_duration: 1.0
         footstep:
           active: true
-          angle_gain_x: 0.3
-          rate_gain_x: 0.022
+          angle_gain_x: 0.25
+          rate_gain_x: 0.035
           deadband_x: 0.02
           max_x: 0.1
-          angle_gain_y: 0.18
+          angle_gain_y: 0.2
           rate_gain_y: 0.0
           deadband_y: 0.02
           max_y: 0.08
           level_gain_x: 1.0
           level_gain_y: 0.3
           level_deadband_forward: 0.0
-          level_deadband_backward: 0.1
+          level_deadband_backward: 0.13
           level_deadband_y: 0.1
           replan: true
           replan_max_phase: 0.7
           replan_threshold: 0.01
         feedforward:
           active: true
-          gain: 0.9
+          gain: 0.25
 
-    With these defaults Wolfgang at 0.2 m/s survives 2.74 / 3.30 / 2.25 N·s from the front /
+    With these defaults Wolfgang at 0.2 m/s survives 2.95 / 3.38 / 2.39 N·s from the front /
     back / side in :func:`qwalk.push.push_benchmark` (seeds 0-19; open loop 1.31 / 2.25 /
-    1.44). The steps there, on the tuning seeds 100-119 (back / side / front, before the
-    search): the earlier defaults 2.88 / 2.16 / 2.88 N·s; the one-sided level deadband 3.23 /
-    2.46 / 2.88; with the feed-forward at gain 0.5 3.23 / 2.53 / 3.09; both PID limits 0.02
-    3.59 / 1.78 / 2.88, and the roll D 0.03 winning back the side, 3.43 / 2.16 / 2.88.
+    1.44), walking 0.218 m/s (open loop 0.210). The steps there, on the tuning seeds 100-119
+    (back / side / front, before the searches): the earlier defaults 2.88 / 2.16 / 2.88 N·s;
+    the one-sided level deadband 3.23 / 2.46 / 2.88; with the feed-forward at gain 0.5 3.23 /
+    2.53 / 3.09; both PID limits 0.02 3.59 / 1.78 / 2.88, and the roll D 0.03 winning back the
+    side, 3.43 / 2.16 / 2.88.
     """
 
     pid: PIDConfig = field(default_factory=PIDConfig)
