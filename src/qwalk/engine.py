@@ -117,6 +117,11 @@ class WalkOutput:
     trunk_xyzrpy: tuple[float, float, float, float, float, float]
     flying_xyzrpy: tuple[float, float, float, float, float, float]
 
+    @property
+    def step_fraction(self) -> float:
+        """How far the current half step is, by phase, in [0, 1)."""
+        return (self.phase % 0.5) / 0.5
+
     def trunk_to_soles(self) -> tuple[np.ndarray, np.ndarray]:
         """The (4, 4) poses of the left and the right sole in the trunk frame (the IK targets).
 
@@ -252,6 +257,11 @@ class _StepPlan:
     trunk_state: State6
     foot_state: State6
     last: Footstep
+
+
+def _put_down_time(p: WalkParams, ds: float) -> float:
+    """When the flying foot is put down in a half step whose double support lasts ``ds`` [s]."""
+    return ds + (0.5 / p.freq - ds) * p.foot_put_down_phase
 
 
 def _join(knots: _Knots, t: float, state: State6) -> PoseSpline:
@@ -432,9 +442,8 @@ class WalkEngine:
         plan = self._step_plan
         if self._state is not WalkState.WALKING or plan is None or self._t < self._ds_end:
             return False
-        p, ds = plan.params, self._ds_end
-        t_down = ds + (0.5 / p.freq - ds) * p.foot_put_down_phase  # as in _step_knots
-        if self._t >= t_down:
+        p = plan.params
+        if self._t >= _put_down_time(p, self._ds_end):
             return False
         step = self._step_orders(p, (float(cmd[0]), float(cmd[1]), float(cmd[2])))
         foot, trunk = self._step_knots(plan, self._footstep(p, step))
@@ -726,7 +735,7 @@ class WalkEngine:
 
         # Flying foot.
         fx, fy, fz, froll, fpitch, fyaw = plan.foot_state
-        t_down = ds + ss * p.foot_put_down_phase
+        t_down = _put_down_time(p, ds)
         t_over = ds + ss * p.foot_put_down_phase * p.foot_overshoot_phase
         t_apex = ds + ss * p.foot_apex_phase
         kick = state is WalkState.KICK

@@ -1152,7 +1152,7 @@ class Stabilizer:
             not (cfg.active and cfg.replan)
             or output.state is not WalkState.WALKING
             or output.double_support
-            or (output.phase % 0.5) / 0.5 > cfg.replan_max_phase
+            or output.step_fraction > cfg.replan_max_phase
         ):
             return
         (x, y), (planned_x, planned_y) = self.step_offset, self._planned_offset
@@ -1175,11 +1175,11 @@ class Stabilizer:
         self,
         output: WalkOutput,
         observation: Mapping[str, np.ndarray],
-        fraction: float,
         action: np.ndarray | None,
     ) -> bool:
         """Whether an active source sees the flying foot on the ground past its min phase."""
         sources = self.config.phase_reset
+        fraction = output.step_fraction
         flying = "right" if output.left_support else "left"
         pressure = sources.pressure
         if pressure.active and fraction > pressure.min_phase:
@@ -1239,10 +1239,9 @@ class Stabilizer:
         self._rest_time = self._rest_time + dt if resting else 0.0
         if output.state not in _FLYING_STATES or output.double_support:
             return
-        fraction = (output.phase % 0.5) / 0.5
         max_rest = self.config.phase_reset.max_rest
         timed_out = resting and max_rest > 0.0 and self._rest_time >= max_rest
-        if timed_out or self._contact(output, observation, fraction, action):
+        if timed_out or self._contact(output, observation, action):
             engine.end_step()
             self.resets += 1
             self._rest_time = 0.0
