@@ -16,23 +16,23 @@ from typing import Any
 if sys.platform.startswith("linux") and "DISPLAY" not in os.environ:
     os.environ.setdefault("MUJOCO_GL", "egl")
 
-from qwalk.engine import WalkEngine, WalkOutput, WalkState
 from qwalk.envs import register_envs as _register_envs
 from qwalk.errors import ParameterError, QwalkError, RobotError
-from qwalk.params import WalkParams
+from qwalk.gait.engine import WalkEngine, WalkOutput, WalkState
+from qwalk.gait.params import WalkParams
 
 _register_envs()
 
 _LAZY = {
-    "WalkController": "qwalk.controller",
-    "EvaluationResult": "qwalk.evaluation",
-    "evaluate": "qwalk.evaluation",
-    "Robot": "qwalk.robots",
-    "derive_search_space": "qwalk.reach",
-    "list_robots": "qwalk.robots",
-    "load_robot": "qwalk.robots",
-    "WalkReport": "qwalk.walk",
-    "run_walk": "qwalk.walk",
+    "WalkController": "qwalk.control.controller",
+    "EvaluationResult": "qwalk.evaluation.protocol",
+    "evaluate": "qwalk.evaluation.protocol",
+    "Robot": "qwalk.robots.robot",
+    "derive_search_space": "qwalk.robots.derive",
+    "list_robots": "qwalk.robots.robot",
+    "load_robot": "qwalk.robots.robot",
+    "WalkReport": "qwalk.evaluation.walk",
+    "run_walk": "qwalk.evaluation.walk",
 }
 
 

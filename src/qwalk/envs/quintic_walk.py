@@ -10,12 +10,12 @@ import mujoco
 import numpy as np
 from gymnasium import spaces
 
-from qwalk.engine import WalkEngine
 from qwalk.envs import DEFAULT_CONTROL_HZ
 from qwalk.errors import QwalkError, RobotError
-from qwalk.ik import LegIK
-from qwalk.params import WalkParams
-from qwalk.robots import Robot, load_robot
+from qwalk.gait.engine import WalkEngine
+from qwalk.gait.params import WalkParams
+from qwalk.kinematics.ik import LegIK
+from qwalk.robots.robot import Robot, load_robot
 
 __all__ = ["QuinticWalkEnv"]
 
@@ -40,7 +40,7 @@ class QuinticWalkEnv(gym.Env):
 
     ## Description
 
-    The robot (a :class:`qwalk.robots.Robot`: Wolfgang-OP, OP3 or a user's own) stands on the
+    The robot (a :class:`qwalk.robots.robot.Robot`: Wolfgang-OP, OP3 or a user's own) stands on the
     grass of :data:`qwalk.terrain.GRASS` (Coulomb friction 0.5, soft contact, 2 ms physics step)
     and receives a velocity command ``(vx, vy, wz)``. Each step sends one position target per
     actuator and advances the physics by ``n_substeps`` steps of ``model.opt.timestep``, so

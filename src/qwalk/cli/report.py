@@ -1,0 +1,112 @@
+"""Rich tables and progress bars for the CLI (progress on stderr, results on stdout)."""
+
+from __future__ import annotations
+
+import time
+from types import TracebackType
+
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+from rich.table import Table
+
+from qwalk.evaluation.protocol import DIRECTIONS, EvaluationResult
+from qwalk.optimize.paper import TABLE2
+from qwalk.optimize.study import Progress as StudyProgress
+from qwalk.optimize.study import StudyConfig
+from qwalk.robots.robot import Robot
+
+UNITS = {"forward": "m/s", "backward": "m/s", "sideward": "m/s", "turn": "rad/s"}
+
+
+def evaluation_table(robot: Robot, result: EvaluationResult) -> Table:
+    """Per direction: the highest speed, the runs tried, and the paper's Table 2 value."""
+    paper = TABLE2.get(robot.name)
+    table = Table(title=f"{robot.name}: trial protocol (f = {result.scalarized:.3f})")
+    for column in (
+        "direction",
+        "max speed",
+        "paper (Table 2)",
+        "runs",
+        "ladder (commanded→achieved)",
+    ):
+        table.add_column(column)
+    for name in DIRECTIONS:
+        runs = [run for run in result.runs if run.direction == name]
+        ladder = " ".join(
+            f"{run.commanded:.3g}→{'fall' if run.fell else f'{run.achieved:.3g}'}" for run in runs
+        )
+        paper_value = f"{paper.speeds()[name]:.2f}" if paper else "-"
+        table.add_row(
+            name,
+            f"{result.max_speeds[name]:.3f} {UNITS[name]}",
+            paper_value,
+            str(len(runs)),
+            ladder,
+        )
+    status = "standing" if result.standing else result.reason
+    table.caption = (
+        f"{status}; {result.sim_seconds:.0f} s simulated in {result.wall_seconds:.1f} s wall"
+    )
+    return table
+
+
+class ProgressDisplay:
+    """Trials done, best scalarized value, Pareto size, trials per minute and the ETA."""
+
+    def __init__(self, config: StudyConfig) -> None:
+        self._config = config
+        self._progress = Progress(
+            TextColumn("[bold]{task.description}"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TextColumn("best f {task.fields[best]:.3f}  Pareto {task.fields[pareto]}"),
+            TextColumn("{task.fields[rate]:.1f} trials/min"),
+            TimeRemainingColumn(),
+            console=Console(stderr=True),
+            transient=False,
+        )
+        self._task = self._progress.add_task(
+            config.name, total=config.trials, best=0.0, pareto=0, rate=0.0
+        )
+        self._start_finished: int | None = None
+        self._start_time = time.monotonic()
+
+    def __enter__(self) -> ProgressDisplay:
+        self._progress.start()
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        traceback: TracebackType | None,
+    ) -> None:
+        self._progress.stop()
+
+    def update(self, snapshot: StudyProgress) -> None:
+        if self._start_finished is None:
+            self._start_finished = snapshot.finished
+        done = snapshot.finished - self._start_finished
+        minutes = max(time.monotonic() - self._start_time, 1e-9) / 60.0
+        self._progress.update(
+            self._task,
+            completed=min(done, self._config.trials),
+            best=snapshot.best_scalarized,
+            pareto=snapshot.pareto_size,
+            rate=done / minutes,
+        )
+
+
+def bench_table(report: dict) -> Table:
+    """Flatten the nested bench report into (figure, value) rows."""
+    table = Table(title="qwalk bench")
+    table.add_column("figure")
+    table.add_column("value", justify="right")
+    for section, figures in report.items():
+        if not isinstance(figures, dict):
+            table.add_row(section, str(figures))
+            continue
+        for name, value in figures.items():
+            shown = f"{value:.4g}" if isinstance(value, float) else str(value)
+            table.add_row(f"{section}.{name}", shown)
+    return table

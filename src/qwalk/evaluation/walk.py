@@ -1,0 +1,185 @@
+"""One walk in MuJoCo under the `WalkController`: distance, speed, fall, timing, optional video.
+
+This is what ``qwalk walk`` runs. The robot starts standing (``QuinticWalkEnv.reset``), the
+command is held for the whole run, and the run ends early if the robot falls.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from qwalk.control.controller import WalkController
+from qwalk.control.stabilizer import StabilizerConfig
+from qwalk.envs.quintic_walk import QuinticWalkEnv
+from qwalk.errors import QwalkError
+from qwalk.gait.params import WalkParams
+from qwalk.robots.robot import Robot, load_robot
+
+__all__ = ["WalkReport", "run_walk"]
+
+VIDEO_FPS = 25.0
+"""Frame rate of the MP4 [Hz]; a frame is rendered every round(control_hz / VIDEO_FPS) ticks."""
+_US_PER_S = 1e6
+
+
+@dataclass(frozen=True, kw_only=True)
+class WalkReport:
+    """The outcome of :func:`run_walk`.
+
+    Displacements are those of the trunk origin, expressed in the start heading frame
+    (x forward, y left at the start).
+
+    Attributes:
+        robot: Robot name.
+        command: Commanded (vx [m/s], vy [m/s], wz [rad/s]).
+        seconds: Requested duration [s].
+        sim_time: Simulated time walked [s] (shorter than ``seconds`` after a fall).
+        wall_time: Wall time of the closed loop (controller plus ``env.step``, no video) [s].
+        displacement: (x, y) displacement [m] in the start heading frame.
+        distance: Planar distance between start and end [m].
+        mean_velocity: (vx, vy) = displacement / sim_time [m/s].
+        yaw: Heading change, unwrapped (full turns count) [rad].
+        mean_yaw_rate: yaw / sim_time [rad/s].
+        fell: Whether the episode ended in a fall.
+        ticks: Control ticks run.
+        engine_us: Mean wall time of the walk engine per tick [µs].
+        ik_us: Mean wall time of the IK per tick [µs].
+        physics_us: Mean wall time of ``env.step`` (physics substeps, observation) per tick [µs].
+        video: Path of the MP4 written, or None.
+    """
+
+    robot: str
+    command: tuple[float, float, float]
+    seconds: float
+    sim_time: float
+    wall_time: float
+    displacement: tuple[float, float]
+    distance: float
+    mean_velocity: tuple[float, float]
+    yaw: float
+    mean_yaw_rate: float
+    fell: bool
+    ticks: int
+    engine_us: float
+    ik_us: float
+    physics_us: float
+    video: str | None = None
+
+    @property
+    def real_time_factor(self) -> float:
+        """Simulated time over wall time of the closed loop."""
+        return self.sim_time / self.wall_time if self.wall_time > 0 else math.inf
+
+    def to_dict(self) -> dict:
+        """The figures as a JSON-ready dict (with ``real_time_factor``)."""
+        data = asdict(self)
+        data["real_time_factor"] = self.real_time_factor
+        return data
+
+    def summary(self) -> str:
+        """A few human-readable lines."""
+        vx, vy, wz = self.command
+        lines = [
+            f"{self.robot}: command vx={vx:g} m/s vy={vy:g} m/s wz={wz:g} rad/s, "
+            f"{self.sim_time:.2f} s simulated" + (" -- FELL" if self.fell else ""),
+            f"  displacement x={self.displacement[0]:.3f} m y={self.displacement[1]:.3f} m "
+            f"(distance {self.distance:.3f} m), yaw {self.yaw:.3f} rad",
+            f"  mean velocity vx={self.mean_velocity[0]:.3f} m/s "
+            f"vy={self.mean_velocity[1]:.3f} m/s "
+            f"wz={self.mean_yaw_rate:.3f} rad/s",
+            f"  {self.real_time_factor:.1f}x real time; per tick: engine {self.engine_us:.0f} µs, "
+            f"IK {self.ik_us:.0f} µs, physics {self.physics_us:.0f} µs",
+        ]
+        if self.video:
+            lines.append(f"  video: {self.video}")
+        return "\n".join(lines)
+
+
+def run_walk(
+    robot: str | Robot,
+    params: WalkParams | None,
+    cmd: tuple[float, float, float],
+    seconds: float,
+    video: str | Path | None = None,
+    seed: int = 0,
+    stabilizer: StabilizerConfig | None = None,
+) -> WalkReport:
+    """Walk ``robot`` with ``params`` at command ``cmd`` for ``seconds`` in ``QuinticWalkEnv``.
+
+    Args:
+        robot: A built-in name, a path, or a Robot.
+        params: Walk parameters; None takes ``robot.default_params``.
+        cmd: (vx [m/s], vy [m/s], wz [rad/s]) in the trunk heading frame, held throughout.
+        seconds: Duration [s].
+        video: Where to write an MP4 of the walk (needs the ``video`` extra, imageio-ffmpeg).
+        seed: Seed of the reset noise.
+        stabilizer: Closed-loop stabilization of the controller (None: open loop).
+
+    Raises:
+        QwalkError: ``seconds`` is not positive, or a video was asked for without imageio.
+    """
+    if seconds <= 0:
+        raise QwalkError(f"seconds must be positive, got {seconds}")
+    robot = robot if isinstance(robot, Robot) else load_robot(robot)
+    params = robot.default_params if params is None else params
+    writer = _video_writer(video) if video is not None else None
+    env = QuinticWalkEnv(robot, render_mode="rgb_array" if writer else None)
+    controller = WalkController(robot, params, control_dt=env.dt, stabilizer=stabilizer)
+    frame_every = max(1, round(1.0 / (VIDEO_FPS * env.dt)))
+    try:
+        obs, info = env.reset(seed=seed, options={"command": cmd, "params": params})
+        start_pos, start_yaw = info["base_pos"], info["base_rpy"][2]
+        yaw_total, last_yaw = 0.0, start_yaw
+        engine_s = ik_s = physics_s = 0.0
+        ticks, fell, n_ticks = 0, False, round(seconds / env.dt)
+        while ticks < n_ticks and not fell:
+            ticks += 1
+            action = controller.act(obs)
+            start = time.perf_counter()
+            obs, _, fell, _, info = env.step(action)
+            physics_s += time.perf_counter() - start
+            engine_s += controller.engine_us / _US_PER_S
+            ik_s += controller.ik_us / _US_PER_S
+            yaw = info["base_rpy"][2]
+            yaw_total += math.remainder(yaw - last_yaw, 2.0 * math.pi)
+            last_yaw = yaw
+            if writer is not None and ticks % frame_every == 0:
+                writer.append_data(env.render())
+    finally:
+        env.close()
+        if writer is not None:
+            writer.close()
+    sim_time = ticks * env.dt
+    dx, dy = (info["base_pos"] - start_pos)[:2]
+    cos_yaw, sin_yaw = math.cos(start_yaw), math.sin(start_yaw)
+    forward, left = cos_yaw * dx + sin_yaw * dy, -sin_yaw * dx + cos_yaw * dy
+    return WalkReport(
+        robot=robot.name,
+        command=tuple(float(c) for c in cmd),
+        seconds=float(seconds),
+        sim_time=sim_time,
+        wall_time=engine_s + ik_s + physics_s,
+        displacement=(float(forward), float(left)),
+        distance=math.hypot(forward, left),
+        mean_velocity=(float(forward / sim_time), float(left / sim_time)),
+        yaw=yaw_total,
+        mean_yaw_rate=yaw_total / sim_time,
+        fell=bool(fell),
+        ticks=ticks,
+        engine_us=engine_s / ticks * _US_PER_S,
+        ik_us=ik_s / ticks * _US_PER_S,
+        physics_us=physics_s / ticks * _US_PER_S,
+        video=None if video is None else str(video),
+    )
+
+
+def _video_writer(path: str | Path):  # type: ignore[no-untyped-def]
+    """An imageio MP4 writer at :data:`VIDEO_FPS`; a clear error without the ``video`` extra."""
+    try:
+        import imageio.v2 as imageio
+    except ImportError as error:
+        raise QwalkError("--video needs imageio: pip install 'qwalk[video]'") from error
+    return imageio.get_writer(str(path), fps=VIDEO_FPS, macro_block_size=1)

@@ -1,0 +1,120 @@
+"""Frames and rotations shared by every layer, in numpy (no MuJoCo).
+
+Conventions: quaternions are (w, x, y, z) as in MuJoCo, rotation matrices map body to world,
+RPY angles compose as R = Rz(yaw)·Ry(pitch)·Rx(roll), transforms are (4, 4) homogeneous matrices.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+SIDES: tuple[str, str] = ("left", "right")
+"""The two legs, in the order every per-leg table and joint vector uses."""
+
+
+def wrap_angle(angle: float | np.ndarray) -> float | np.ndarray:
+    """``angle`` [rad] wrapped to [-π, π) (a float or an array, elementwise)."""
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def pose_matrix(x: float, y: float, z: float, roll: float, pitch: float, yaw: float) -> np.ndarray:
+    """(4, 4) homogeneous transform of a position [m] and RPY angles [rad]."""
+    cr, sr = math.cos(roll), math.sin(roll)
+    cp, sp = math.cos(pitch), math.sin(pitch)
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    return np.array(
+        (
+            (cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr, x),
+            (sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr, y),
+            (-sp, cp * sr, cp * cr, z),
+            (0.0, 0.0, 0.0, 1.0),
+        )
+    )
+
+
+def pose_matrices(xyzrpy: np.ndarray) -> np.ndarray:
+    """(n, 4, 4) transforms of (n, 6) positions and RPY angles, as :func:`pose_matrix` per row."""
+    x, y, z, roll, pitch, yaw = xyzrpy.T
+    cr, sr = np.cos(roll), np.sin(roll)
+    cp, sp = np.cos(pitch), np.sin(pitch)
+    cy, sy = np.cos(yaw), np.sin(yaw)
+    out = np.zeros((len(xyzrpy), 4, 4))
+    out[:, 0] = np.stack((cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr, x), axis=-1)
+    out[:, 1] = np.stack((sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr, y), axis=-1)
+    out[:, 2] = np.stack((-sp, cp * sr, cp * cr, z), axis=-1)
+    out[:, 3, 3] = 1.0
+    return out
+
+
+def inverse_transform(transform: np.ndarray) -> np.ndarray:
+    """(4, 4) inverse of a rigid transform (rotation transposed, translation turned back)."""
+    inverse = np.eye(4)
+    inverse[:3, :3] = transform[:3, :3].T
+    inverse[:3, 3] = -transform[:3, :3].T @ transform[:3, 3]
+    return inverse
+
+
+def rotation_z(yaw: float) -> np.ndarray:
+    """(3, 3) rotation by ``yaw`` [rad] about z."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def rotation_z_to(direction: np.ndarray) -> np.ndarray:
+    """(3, 3) rotation that turns +z onto the unit vector ``direction`` (Rodrigues)."""
+    z = np.array([0.0, 0.0, 1.0])
+    axis = np.cross(z, direction)
+    sin, cos = np.linalg.norm(axis), float(z @ direction)
+    if sin < 1e-12:
+        return np.eye(3) if cos > 0 else np.diag([1.0, -1.0, -1.0])
+    axis /= sin
+    angle = math.atan2(sin, cos)
+    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return np.eye(3) + math.sin(angle) * k + (1 - math.cos(angle)) * k @ k
+
+
+def quat_from_matrix(r: np.ndarray) -> np.ndarray:
+    """(4,) unit quaternion (w, x, y, z) of a (3, 3) rotation matrix (Shepperd's method)."""
+    trace = r[0, 0] + r[1, 1] + r[2, 2]
+    if trace > 0.0:
+        s = 2.0 * math.sqrt(1.0 + trace)
+        q = (0.25 * s, (r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s)
+    elif r[0, 0] > r[1, 1] and r[0, 0] > r[2, 2]:
+        s = 2.0 * math.sqrt(1.0 + r[0, 0] - r[1, 1] - r[2, 2])
+        q = ((r[2, 1] - r[1, 2]) / s, 0.25 * s, (r[0, 1] + r[1, 0]) / s, (r[0, 2] + r[2, 0]) / s)
+    elif r[1, 1] > r[2, 2]:
+        s = 2.0 * math.sqrt(1.0 + r[1, 1] - r[0, 0] - r[2, 2])
+        q = ((r[0, 2] - r[2, 0]) / s, (r[0, 1] + r[1, 0]) / s, 0.25 * s, (r[1, 2] + r[2, 1]) / s)
+    else:
+        s = 2.0 * math.sqrt(1.0 + r[2, 2] - r[0, 0] - r[1, 1])
+        q = ((r[1, 0] - r[0, 1]) / s, (r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, 0.25 * s)
+    quat = np.array(q)
+    return quat / np.linalg.norm(quat)
+
+
+def matrix_from_quat(quat: np.ndarray) -> np.ndarray:
+    """(3, 3) rotation matrix of a unit quaternion (w, x, y, z)."""
+    w, x, y, z = quat
+    return np.array(
+        (
+            (1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)),
+            (2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)),
+            (2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)),
+        )
+    )
+
+
+def tilts(quats_wxyz: np.ndarray) -> np.ndarray:
+    """(n,) larger of |roll| and |pitch| (ZYX Euler angles) of (n, 4) quaternions [rad]."""
+    w, x, y, z = quats_wxyz.T
+    roll = np.arctan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+    pitch = np.arcsin(np.clip(2.0 * (w * y - z * x), -1.0, 1.0))
+    return np.maximum(np.abs(roll), np.abs(pitch))
+
+
+def yaws(quats_wxyz: np.ndarray) -> np.ndarray:
+    """(n,) heading [rad] of (n, 4) quaternions."""
+    w, x, y, z = quats_wxyz.T
+    return np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))

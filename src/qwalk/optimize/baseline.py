@@ -1,0 +1,289 @@
+"""Committed baselines: the optimized walk per robot, its summary, and the guard that keeps it true.
+
+``studies/<robot>/`` holds ``best.yaml`` (the exported parameters), ``summary.yaml`` (sampler,
+trials, wall time and the four speeds of ``best.yaml`` under the paper's protocol), the Pareto
+front as CSV, and two plots. The CI guard re-runs each direction at the recorded best commanded
+speed and one increment above, and fails if the best of the two falls below 90 % of the record.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import yaml
+
+from qwalk.errors import QwalkError
+from qwalk.evaluation.protocol import (
+    DIRECTIONS,
+    evaluate,
+    scalarize,
+)
+from qwalk.gait.params import WalkParams
+from qwalk.optimize.paper import TABLE2
+from qwalk.robots.robot import load_robot
+
+CANDIDATES = 10
+"""Pareto trials, best scalarized first, that a baseline re-evaluates under the paper's protocol:
+the study scored the fast ladder, the baseline is the best of these by the paper's."""
+GUARD_RATIO = 0.9
+"""A direction fails the guard below this fraction of its recorded speed."""
+STUDIES = Path("studies")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Summary:
+    """What ``summary.yaml`` records of one robot's optimized walk."""
+
+    robot: str
+    study: str
+    storage: str
+    sampler: str
+    trials_complete: int
+    trials_failed: int
+    wall_hours: float
+    """First trial start to last trial end [h]."""
+    best_trial: int
+    max_speeds: dict[str, float]
+    """The four speeds of best.yaml under the paper's protocol [m/s; rad/s for turn]."""
+    best_commands: dict[str, float]
+    """The commanded speed at which each max speed was reached."""
+    scalarized: float
+    note: str = ""
+    """How best.yaml was made from the trial, where it is more than an export."""
+
+    @classmethod
+    def from_yaml(cls, path: Path) -> Summary:
+        try:
+            data = yaml.safe_load(path.read_text())
+            return cls(**data)
+        except (OSError, yaml.YAMLError, TypeError) as error:
+            raise QwalkError(f"unreadable baseline summary {path}: {error}") from error
+
+
+def write_baseline(robot_name: str, study_name: str, storage: str, out: Path) -> Summary:
+    """Write ``out``: the best of the top Pareto trials by the paper's protocol, its summary, the
+    Pareto front as CSV and the plots."""
+    from qwalk.optimize.study import best_trial, load_existing_study, trial_params, trial_scalarized
+
+    robot = load_robot(robot_name)
+    study = load_existing_study(study_name, storage)
+    candidates = _candidates(study.best_trials, trial_scalarized) or [best_trial(study)]
+    scored = []
+    for trial in candidates:
+        params = trial_params(trial, robot)
+        scored.append((evaluate(robot, params, protocol="paper"), trial, params))
+    result, best, params = max(scored, key=lambda entry: entry[0].scalarized)
+    out.mkdir(parents=True, exist_ok=True)
+    params.to_yaml(out / "best.yaml")
+    trials = study.get_trials(deepcopy=False)
+    complete = [t for t in trials if t.state.name == "COMPLETE"]
+    starts = [t.datetime_start for t in trials if t.datetime_start]
+    ends = [t.datetime_complete for t in trials if t.datetime_complete]
+    best_commands = {}
+    for name in DIRECTIONS:
+        walked = [run for run in result.runs if run.direction == name and not run.fell]
+        best_run = max(walked, key=lambda run: run.achieved, default=None)
+        best_commands[name] = best_run.commanded if best_run else 0.0
+    summary = Summary(
+        robot=robot.name,
+        study=study_name,
+        storage=storage,
+        sampler=str(study.user_attrs.get("sampler", study_name.rpartition("-")[2])),
+        trials_complete=len(complete),
+        trials_failed=sum(t.state.name == "FAIL" for t in trials),
+        wall_hours=(max(ends) - min(starts)).total_seconds() / 3600.0 if ends else 0.0,
+        best_trial=best.number,
+        max_speeds={k: round(float(v), 4) for k, v in result.max_speeds.items()},
+        best_commands={k: round(v, 4) for k, v in best_commands.items()},
+        scalarized=round(result.scalarized, 4),
+    )
+    (out / "summary.yaml").write_text(yaml.safe_dump(asdict(summary), sort_keys=False))
+    _write_pareto_csv(study, out / "pareto.csv", trial_scalarized)
+    _plot(study, out, trial_scalarized)
+    return summary
+
+
+def _candidates(pareto: list, scalarized) -> list:  # type: ignore[type-arg, no-untyped-def]
+    """The `CANDIDATES` best Pareto trials by scalarization among those that walk every way.
+
+    The scalarization rewards a lopsided gait: a walk that cannot go forward at all but is fast
+    backwards and sideways can top it (on Wolfgang a study's best were such). A baseline is a
+    walk for a robot on a field, so it must walk in all four directions; only if no Pareto trial
+    does are all of them candidates.
+    """
+    walking = [trial for trial in pareto if all(value > 0.0 for value in trial.values)]
+    return sorted(walking or pareto, key=scalarized, reverse=True)[:CANDIDATES]
+
+
+def _write_pareto_csv(study, path: Path, scalarized) -> None:  # type: ignore[no-untyped-def]
+    with path.open("w", newline="") as handle:
+        writer = csv.writer(handle)
+        names = sorted(study.best_trials[0].params) if study.best_trials else []
+        writer.writerow(["trial", *DIRECTIONS, "scalarized", *names])
+        for trial in sorted(study.best_trials, key=scalarized, reverse=True):
+            row = [trial.number, *(round(v, 4) for v in trial.values)]
+            writer.writerow([*row, round(scalarized(trial), 4), *(trial.params[n] for n in names)])
+
+
+def _plot(study, out: Path, scalarized) -> None:  # type: ignore[no-untyped-def]
+    from matplotlib.figure import Figure
+
+    complete = [t for t in study.get_trials(deepcopy=False) if t.state.name == "COMPLETE"]
+    pareto = {t.number for t in study.best_trials}
+    pairs = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)]
+    names = list(DIRECTIONS)
+    figure = Figure(figsize=(12, 7), layout="constrained")
+    for axes, (i, j) in zip(figure.subplots(2, 3).ravel(), pairs, strict=True):
+        for trial_set, style in (
+            ([t for t in complete if t.number not in pareto], {"c": "0.75", "s": 6}),
+            ([t for t in complete if t.number in pareto], {"c": "tab:red", "s": 14}),
+        ):
+            axes.scatter(
+                [t.values[i] for t in trial_set], [t.values[j] for t in trial_set], **style
+            )
+        axes.set_xlabel(names[i])
+        axes.set_ylabel(names[j])
+    figure.suptitle(f"{study.study_name}: Pareto front (red) among {len(complete)} trials")
+    figure.savefig(out / "pareto.png", dpi=90)
+
+    figure = Figure(figsize=(9, 4.5), layout="constrained")
+    axes = figure.subplots()
+    numbers = [t.number for t in complete]
+    values = [scalarized(t) for t in complete]
+    running = [max(values[: k + 1]) for k in range(len(values))]
+    axes.scatter(numbers, values, s=5, c="0.6", label="trial")
+    axes.plot(numbers, running, c="tab:blue", label="best so far")
+    axes.set_xlabel("trial")
+    axes.set_ylabel("f = f_f + f_b + 2 f_s + 0.2 f_t")
+    axes.legend()
+    figure.suptitle(f"{study.study_name}: optimization history")
+    figure.savefig(out / "history.png", dpi=90)
+
+
+def committed_baselines(root: Path = STUDIES) -> list[Path]:
+    """The robot folders under ``studies/`` that hold a best.yaml and a summary.yaml."""
+    return sorted(
+        p.parent for p in root.glob("*/best.yaml") if (p.parent / "summary.yaml").exists()
+    )
+
+
+@dataclass(frozen=True, kw_only=True)
+class GuardResult:
+    robot: str
+    direction: str
+    recorded: float
+    achieved: float
+
+    @property
+    def passed(self) -> bool:
+        return self.achieved >= GUARD_RATIO * self.recorded
+
+
+def guard(folder: Path) -> list[GuardResult]:
+    """Re-run the paper's protocol on the committed best.yaml and compare with the record.
+
+    The full ladder costs well under a minute per robot, so the guard needs no shortcut; with
+    the same code it reproduces the record exactly (same seed, same numbers).
+    """
+    summary = Summary.from_yaml(folder / "summary.yaml")
+    robot = load_robot(summary.robot)
+    result = evaluate(robot, WalkParams.from_yaml(folder / "best.yaml"), protocol="paper")
+    return [
+        GuardResult(
+            robot=summary.robot,
+            direction=name,
+            recorded=summary.max_speeds[name],
+            achieved=result.max_speeds[name],
+        )
+        for name in DIRECTIONS
+    ]
+
+
+def velocity_table(root: Path = STUDIES) -> str:
+    """Markdown: every robot with a best.yaml under the paper's protocol, beside Table 2."""
+    lines = [
+        "| robot | team | height [m] | forward [m/s] | backward [m/s] | sideward [m/s] "
+        "| turn [rad/s] | f | trials |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for folder in committed_baselines(root):
+        summary = Summary.from_yaml(folder / "summary.yaml")
+        robot = load_robot(summary.robot)
+        result = evaluate(robot, WalkParams.from_yaml(folder / "best.yaml"), protocol="paper")
+        paper = TABLE2.get(robot.name)
+        cells = []
+        for name in DIRECTIONS:
+            ours = f"{result.max_speeds[name]:.2f}"
+            cells.append(f"{ours} ({paper.speeds()[name]:.2f})" if paper else ours)
+        name = robot.name + (" ¹" if robot.name == "op3" else "")
+        lines.append(
+            f"| {name} | {robot.team} | {robot.height:.2f} | {' | '.join(cells)} "
+            f"| {scalarize(result.max_speeds):.2f} | {summary.trials_complete} |"
+        )
+    lines += [
+        "",
+        "Ours under the paper's protocol, the paper's Table 2 in brackets.",
+        "¹ The paper's OP3 had 1000 N·m motors; the Menagerie OP3 here has realistic 5 N·m servos.",
+    ]
+    return "\n".join(lines)
+
+
+SAMPLER_COMPARISON = (
+    ("motpe", 200),
+    ("mmotpe", 200),
+    ("tpe", 200),
+    ("mtpe", 200),
+    ("cmaes", 200),
+    ("nsga2", 200),
+    ("random", 200),
+    ("random", 2000),
+)
+"""The paper's Table 1 budget: every sampler at 200 trials, and random also at 2000."""
+
+
+def compare_samplers(
+    robot: str,
+    folder: Path,
+    *,
+    runs: tuple[tuple[str, int], ...] = SAMPLER_COMPARISON,
+    jobs: int = 2,
+    seed: int = 0,
+) -> str:
+    """One study per (sampler, budget) in ``folder``; markdown of the best f and wall time.
+
+    Each study lives in its own journal file, so an interrupted comparison resumes where it
+    stopped: a study that already holds its budget is only read.
+    """
+    from qwalk.optimize.study import StudyConfig, create_study, optimize, snapshot
+
+    folder.mkdir(parents=True, exist_ok=True)
+    lines = [
+        f"| sampler | trials | best f | wall time [min] ({robot}, {jobs} workers) |",
+        "|---|---|---|---|",
+    ]
+    for sampler, budget in runs:
+        name = f"{robot}-{sampler}-{budget}"
+        config = StudyConfig(
+            robot=robot,
+            sampler=sampler,
+            storage=f"journal:///{folder / name}.log",
+            study_name=name,
+            trials=budget,
+            jobs=jobs,
+            seed=seed,
+        )
+        done = snapshot(create_study(config)).finished
+        if done < budget:
+            optimize(StudyConfig(**{**asdict(config), "trials": budget - done}))
+        study = create_study(config)
+        final = snapshot(study)
+        trials = study.get_trials(deepcopy=False)
+        starts = [t.datetime_start for t in trials if t.datetime_start]
+        ends = [t.datetime_complete for t in trials if t.datetime_complete]
+        minutes = (max(ends) - min(starts)).total_seconds() / 60.0 if ends else 0.0
+        lines.append(
+            f"| {sampler} | {final.finished} | {final.best_scalarized:.3f} | {minutes:.1f} |"
+        )
+    return "\n".join(lines)

@@ -1,0 +1,252 @@
+"""Performance figures of qwalk (each a plain function returning a JSON-ready dict)."""
+
+from __future__ import annotations
+
+import os
+import platform
+import statistics
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from qwalk.errors import QwalkError
+from qwalk.gait.engine import WalkEngine
+from qwalk.gait.params import WalkParams
+
+if TYPE_CHECKING:
+    from qwalk.robots.robot import Robot
+
+__all__ = ["SECTIONS", "bench_engine", "bench_loop", "bench_recipe", "bench_trial", "run_bench"]
+
+RECIPE_TRIALS = 1500
+"""The paper's recipe: 1000 multivariate + 500 independent MOTPE trials."""
+RECIPE_WORKERS = 2
+"""Workers of the projected recipe: the cores of the reference machine."""
+
+BENCH_COMMAND = (0.2, 0.0, 0.0)
+"""The command of the engine benchmark (vx [m/s], vy [m/s], wz [rad/s])."""
+WARMUP_SECONDS = 1.0
+"""Simulated walking before each measured run [s]."""
+
+
+def bench_engine(
+    params: WalkParams | None = None,
+    seconds: float = 10.0,
+    rate_hz: float = 125.0,
+    repeats: int = 5,
+) -> dict:
+    """Time ``WalkEngine.update`` over ``seconds`` of walking at ``rate_hz``.
+
+    Each repeat resets the engine, walks :data:`WARMUP_SECONDS` untimed, then times every
+    ``update`` of ``seconds`` of walking with the fixed :data:`BENCH_COMMAND` (start, steady
+    walking and all half-step rebuilds included) with :func:`time.perf_counter`.
+
+    Returns:
+        ``mean_us`` and ``median_us`` per update over all timed updates [µs], ``best_mean_us``
+        (the fastest repeat's mean), ``updates`` per repeat, ``repeats``, ``seconds``,
+        ``rate_hz``.
+    """
+    if not (seconds > 0.0 and rate_hz > 0.0 and repeats >= 1):
+        raise QwalkError(
+            f"need seconds > 0, rate_hz > 0 and repeats >= 1, got {seconds}, {rate_hz}, {repeats}"
+        )
+    engine = WalkEngine(params)
+    dt = 1.0 / rate_hz
+    updates = round(seconds * rate_hz)
+    warmup = round(WARMUP_SECONDS * rate_hz)
+    clock = time.perf_counter
+    samples: list[float] = []
+    repeat_means: list[float] = []
+    for _ in range(repeats):
+        engine.reset()
+        for _ in range(warmup):
+            engine.update(dt, BENCH_COMMAND)
+        run: list[float] = []
+        for _ in range(updates):
+            start = clock()
+            engine.update(dt, BENCH_COMMAND)
+            run.append(clock() - start)
+        samples += run
+        repeat_means.append(statistics.fmean(run))
+    return {
+        "mean_us": statistics.fmean(samples) * 1e6,
+        "median_us": statistics.median(samples) * 1e6,
+        "best_mean_us": min(repeat_means) * 1e6,
+        "updates": updates,
+        "repeats": repeats,
+        "seconds": seconds,
+        "rate_hz": rate_hz,
+    }
+
+
+def bench_loop(robot: str = "wolfgang", seconds: float = 10.0, repeats: int = 3) -> dict:
+    """The closed loop (controller + physics) walking forward at 0.2 m/s.
+
+    Returns µs per control tick split into engine, IK and ``env.step`` (physics substeps plus the
+    observation), the same for raw ``mj_step`` alone (the floor), their ratios, and the real-time
+    factor. The fastest of ``repeats`` runs is kept: the machine is shared.
+    """
+
+    from qwalk.evaluation.walk import run_walk
+    from qwalk.robots.robot import load_robot
+
+    loaded = load_robot(robot)
+    reports = [
+        run_walk(loaded, loaded.default_params, BENCH_COMMAND, seconds) for _ in range(repeats)
+    ]
+    best = min(reports, key=lambda report: report.wall_time)
+    raw_physics_us = _raw_physics_us(loaded)
+    controller_us = best.engine_us + best.ik_us
+    return {
+        "robot": robot,
+        "engine_us": best.engine_us,
+        "ik_us": best.ik_us,
+        "env_step_us": best.physics_us,
+        "raw_physics_us": raw_physics_us,
+        "controller_over_physics": controller_us / best.physics_us,
+        "real_time_factor": best.sim_time / best.wall_time,
+        "fell": best.fell,
+    }
+
+
+def _raw_physics_us(robot: Robot, ticks: int = 500) -> float:
+    """µs of the bare ``mj_step`` substeps of one 125 Hz control tick: the floor of a trial."""
+    import mujoco
+
+    from qwalk.envs import DEFAULT_CONTROL_HZ
+
+    model = robot.make_model()
+    data = mujoco.MjData(model)
+    substeps = round(1.0 / (DEFAULT_CONTROL_HZ * model.opt.timestep))
+    mujoco.mj_step(model, data, nstep=100)
+    start = time.perf_counter()
+    for _ in range(ticks):
+        mujoco.mj_step(model, data, nstep=substeps)
+    return (time.perf_counter() - start) / ticks * 1e6
+
+
+def bench_trial(robot: str = "wolfgang", trials: int = 20, seed: int = 0) -> dict:
+    """Wall seconds per trial: ``trials`` mmotpe trials in one process, and one good trial.
+
+    The good trial is the robot's default parameter set under both protocols. Its fast trial is
+    split per control tick into the engine, the IK and the rest (the physics rollout, the fall
+    checks and the resets between runs), against the bare ``mj_step`` cost of a tick. The
+    projection of the 1500-trial recipe assumes :data:`RECIPE_WORKERS` workers at the measured
+    mean of the ``trials`` mmotpe trials (mostly early, cheap ones: an optimistic figure; the
+    ``recipe`` section and a real study measure it).
+    """
+    from qwalk.evaluation.protocol import ProtocolConfig, evaluate
+    from qwalk.robots.robot import load_robot
+
+    loaded = load_robot(robot)
+    good = {
+        protocol: evaluate(loaded, loaded.default_params, protocol=protocol, seed=seed)
+        for protocol in ("paper", "fast")
+    }
+    raw_physics_us = _raw_physics_us(loaded)
+    fast = good["fast"]
+    ticks = fast.sim_seconds * ProtocolConfig().control_hz
+    engine_us, ik_us = fast.engine_seconds / ticks * 1e6, fast.ik_seconds / ticks * 1e6
+    other_us = fast.wall_seconds / ticks * 1e6 - engine_us - ik_us
+    wall, sim, _ = _timed_study(robot, "mmotpe", trials=trials, jobs=1, seed=seed)
+    mean_trial = wall / trials
+    return {
+        "robot": robot,
+        "trials": trials,
+        "mean_trial_s": mean_trial,
+        "sim_s_per_wall_s": sim / wall,
+        "good_trial_paper_s": good["paper"].wall_seconds,
+        "good_trial_fast_s": fast.wall_seconds,
+        "good_trial_paper_sim_s": good["paper"].sim_seconds,
+        "good_trial_fast_sim_s": fast.sim_seconds,
+        "good_trial_sim_s_per_wall_s": fast.sim_seconds / fast.wall_seconds,
+        "trial_engine_us_per_tick": engine_us,
+        "trial_ik_us_per_tick": ik_us,
+        "trial_physics_and_rest_us_per_tick": other_us,
+        "raw_physics_us_per_tick": raw_physics_us,
+        "trial_controller_over_physics": (engine_us + ik_us) / other_us,
+        "trial_controller_over_raw_physics": (engine_us + ik_us) / raw_physics_us,
+        "projected_recipe_h": mean_trial * RECIPE_TRIALS / RECIPE_WORKERS / 3600.0,
+    }
+
+
+def bench_recipe(robot: str = "wolfgang", trials: int = 50, jobs: int = 2, seed: int = 0) -> dict:
+    """``trials`` recipe trials with ``jobs`` worker processes on one study: wall s per trial.
+
+    The first trials of a study are cheaper than its mean (most random start-up sets fall at
+    once), so the projection from them is a lower bound. Where the robot has a committed
+    baseline (``studies/<robot>/summary.yaml``), its measured wall time and trial count are
+    reported beside it: the real recipe, not a projection.
+    """
+    from qwalk.optimize.baseline import STUDIES, Summary
+
+    wall, sim, final = _timed_study(robot, "recipe", trials=trials, jobs=jobs, seed=seed)
+    figures = {
+        "robot": robot,
+        "trials": trials,
+        "jobs": jobs,
+        "complete": final.complete,
+        "wall_s": wall,
+        "mean_wall_s_per_trial": wall / trials,
+        "core_s_per_trial": wall * jobs / trials,
+        "sim_s_per_wall_s": sim / wall,
+        "projected_recipe_h": wall / trials * RECIPE_TRIALS / 3600.0,
+    }
+    summary_path = STUDIES / robot / "summary.yaml"
+    if summary_path.is_file():
+        summary = Summary.from_yaml(summary_path)
+        figures["committed_study_trials"] = summary.trials_complete + summary.trials_failed
+        figures["committed_study_wall_h"] = summary.wall_hours
+    return figures
+
+
+def _timed_study(robot: str, sampler: str, *, trials: int, jobs: int, seed: int) -> tuple:
+    """Run a fresh study in a temporary journal: (wall [s], simulated [s], final Progress)."""
+    from qwalk.optimize.study import StudyConfig, create_study, optimize
+
+    with tempfile.TemporaryDirectory() as folder:
+        config = StudyConfig(
+            robot=robot,
+            sampler=sampler,
+            storage=f"journal:///{Path(folder) / 'bench.log'}",
+            trials=trials,
+            jobs=jobs,
+            seed=seed,
+        )
+        start = time.perf_counter()
+        final = optimize(config).progress
+        wall = time.perf_counter() - start
+        study = create_study(config)
+        sim = sum(trial.user_attrs.get("sim_seconds", 0.0) for trial in study.get_trials())
+    return wall, sim, final
+
+
+SECTIONS: dict[str, Callable[..., dict]] = {
+    "engine": lambda robot: bench_engine(),
+    "loop": lambda robot: bench_loop(robot),
+    "trial": lambda robot: bench_trial(robot),
+    "recipe": lambda robot: bench_recipe(robot),
+}
+
+
+def machine() -> dict:
+    return {
+        "python": platform.python_version(),
+        "platform": platform.platform(),
+        "processor": platform.processor() or platform.machine(),
+        "cpus": os.cpu_count(),
+    }
+
+
+def run_bench(sections: list[str] | None = None, robot: str = "wolfgang") -> dict:
+    """Run the named sections (all by default) and return their figures with the machine."""
+    chosen = sections or list(SECTIONS)
+    unknown = [name for name in chosen if name not in SECTIONS]
+    if unknown:
+        raise QwalkError(f"unknown bench section {unknown[0]!r}; choose from {', '.join(SECTIONS)}")
+    report: dict = {"machine": machine()}
+    for name in chosen:
+        report[name] = SECTIONS[name](robot)
+    return report

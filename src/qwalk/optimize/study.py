@@ -1,0 +1,448 @@
+"""Optuna studies over the walk parameters of one robot (paper section 4).
+
+A study maximizes the four objectives of the trial protocol (forward, backward, sideward and turn
+speed), or their scalarization f = f_f + f_b + 2 f_s + 0.2 f_t for single-objective samplers.
+Workers are processes that share one study through its storage: SQLite or a journal file on one
+machine, PostgreSQL across machines.
+"""
+
+from __future__ import annotations
+
+import logging
+import multiprocessing
+import os
+import socket
+import time
+import warnings
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from urllib.parse import urlparse
+
+import optuna
+import sqlalchemy.exc
+from optuna.samplers import BaseSampler
+from optuna.storages import BaseStorage, JournalStorage, RDBStorage
+from optuna.storages.journal import JournalFileBackend
+from optuna.study import Study, StudyDirection
+from optuna.trial import FrozenTrial, TrialState
+
+from qwalk.errors import QwalkError
+from qwalk.evaluation.protocol import DIRECTIONS, PROTOCOLS, EvaluationResult, evaluate, scalarize
+from qwalk.gait.params import WalkParams
+from qwalk.robots.robot import Robot, load_robot
+
+N_OBJECTIVES = len(DIRECTIONS)
+MOTPE_STARTUP_TRIALS = 11 * N_OBJECTIVES - 1
+"""The reference's n_startup_trials for multi-objective TPE: 11 per objective, minus one."""
+
+MULTI_OBJECTIVE_SAMPLERS = ("motpe", "mmotpe", "nsga2", "random", "recipe")
+SINGLE_OBJECTIVE_SAMPLERS = ("tpe", "mtpe", "cmaes")
+SAMPLERS = MULTI_OBJECTIVE_SAMPLERS + SINGLE_OBJECTIVE_SAMPLERS
+
+RECIPE_MULTIVARIATE_TRIALS = 1000
+RECIPE_INDEPENDENT_TRIALS = 500
+
+HEARTBEAT_INTERVAL = 10.0
+"""Seconds between a running trial's heartbeats in an RDB storage."""
+GRACE_PERIOD = 30.0
+"""Seconds without a heartbeat after which a RUNNING trial is failed as stale."""
+
+STORAGE_ATTEMPTS = 5
+STORAGE_RETRY_SECONDS = 0.5
+"""Back-off step between attempts to open a storage whose schema another worker creates."""
+
+WORKER_ATTR = "worker"
+"""User attribute holding "host:pid" of the process that runs a trial."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class StudyConfig:
+    """Everything that defines a study run; workers rebuild their study from it."""
+
+    robot: str
+    sampler: str = "recipe"
+    storage: str = ""
+    """Optuna storage URL; empty means sqlite:///studies/<robot>.db."""
+    study_name: str = ""
+    """Empty means "<robot>-<sampler>"."""
+    trials: int = 30
+    """Trials to add in this invocation (a second invocation adds more)."""
+    jobs: int = 1
+    seed: int = 0
+    protocol: str = "fast"
+    recipe_multivariate: int = RECIPE_MULTIVARIATE_TRIALS
+    recipe_independent: int = RECIPE_INDEPENDENT_TRIALS
+    heartbeat_interval: float = HEARTBEAT_INTERVAL
+    grace_period: float = GRACE_PERIOD
+    enqueue: tuple[WalkParams, ...] = ()
+    """Known parameter sets to try first (the reference's --suggest), e.g. a hand-tuned walk."""
+
+    def __post_init__(self) -> None:
+        if self.sampler not in SAMPLERS:
+            raise QwalkError(
+                f"unknown sampler {self.sampler!r}; choose one of {', '.join(SAMPLERS)}"
+            )
+        if self.protocol not in PROTOCOLS:
+            raise QwalkError(
+                f"unknown protocol {self.protocol!r}; choose one of {', '.join(PROTOCOLS)}"
+            )
+        if self.trials < 1:
+            raise QwalkError(f"--trials must be at least 1, got {self.trials}")
+        if self.jobs < 1:
+            raise QwalkError(f"--jobs must be at least 1, got {self.jobs}")
+
+    @property
+    def storage_url(self) -> str:
+        return self.storage or f"sqlite:///studies/{Path(self.robot).stem}.db"
+
+    @property
+    def name(self) -> str:
+        return self.study_name or f"{Path(self.robot).stem}-{self.sampler}"
+
+    @property
+    def multi_objective(self) -> bool:
+        return self.sampler in MULTI_OBJECTIVE_SAMPLERS
+
+
+def open_storage(
+    url: str, *, heartbeat_interval: float = HEARTBEAT_INTERVAL, grace_period: float = GRACE_PERIOD
+) -> BaseStorage:
+    """An Optuna storage for a URL: an RDB URL (sqlite, postgresql, mysql) or a journal file.
+
+    A journal file is written ``journal:///relative/file.log`` (``journal:////absolute/...``,
+    like SQLite URLs) or given as a path ending in
+    ``.log`` or ``.journal``. RDB storages get heartbeats so that a killed worker's trial is failed.
+    """
+    if url.startswith("journal:///") or url.endswith((".log", ".journal")):
+        # As in SQLAlchemy's sqlite URLs: three slashes then a relative path, four for absolute.
+        path = Path(url.removeprefix("journal:///"))
+        if not path.parent.is_dir():
+            raise QwalkError(f"journal storage folder does not exist: {path.parent}")
+        return JournalStorage(JournalFileBackend(str(path)))
+    scheme = urlparse(url).scheme
+    dialect = scheme.split("+")[0]
+    if dialect not in ("sqlite", "postgresql", "mysql"):
+        raise QwalkError(
+            f"bad storage URL {url!r}: use sqlite:///FILE.db, postgresql://USER@HOST/DB, "
+            "mysql://..., or journal:///FILE.log"
+        )
+    if dialect == "sqlite":
+        db_path = Path(url.removeprefix(f"{scheme}:///"))
+        if not url.startswith(f"{scheme}:///") or not db_path.name:
+            raise QwalkError(f"bad storage URL {url!r}: an SQLite URL is sqlite:///path/to/file.db")
+        db_path.parent.mkdir(parents=True, exist_ok=True)
+    return _open_rdb(url, heartbeat_interval=heartbeat_interval, grace_period=grace_period)
+
+
+def _open_rdb(url: str, *, heartbeat_interval: float, grace_period: float) -> RDBStorage:
+    """Open an RDB storage, retrying while another worker is creating the same tables."""
+    for attempt in range(1, STORAGE_ATTEMPTS + 1):
+        try:
+            return RDBStorage(
+                url,
+                heartbeat_interval=int(heartbeat_interval),
+                grace_period=int(grace_period),
+                engine_kwargs={"pool_pre_ping": True},
+            )
+        except ImportError as error:
+            raise QwalkError(f"storage {url!r} needs a database driver: {error}") from error
+        except (sqlalchemy.exc.IntegrityError, sqlalchemy.exc.ProgrammingError) as error:
+            # Workers started together on a new database race to create its schema: the loser
+            # sees a duplicate key or a duplicate table, and finds the schema there next time.
+            failure = error
+            time.sleep(STORAGE_RETRY_SECONDS * attempt)
+        except sqlalchemy.exc.SQLAlchemyError as error:
+            message = str(error).splitlines()[0]
+            raise QwalkError(f"cannot open storage {url!r}: {message}") from error
+    message = str(failure).splitlines()[0]
+    raise QwalkError(f"cannot open storage {url!r}: {message}") from failure
+
+
+def make_sampler(config: StudyConfig, *, worker: int = 0) -> BaseSampler:
+    """The sampler a worker uses; each worker gets its own seed so parallel runs differ."""
+    seed = config.seed + worker
+    samplers: dict[str, Callable[[], BaseSampler]] = {
+        "motpe": lambda: _tpe(seed, multivariate=False, startup=MOTPE_STARTUP_TRIALS),
+        "mmotpe": lambda: _tpe(seed, multivariate=True, startup=MOTPE_STARTUP_TRIALS),
+        "tpe": lambda: _tpe(seed, multivariate=False, startup=10),
+        "mtpe": lambda: _tpe(seed, multivariate=True, startup=10),
+        "cmaes": lambda: optuna.samplers.CmaEsSampler(seed=seed, warn_independent_sampling=False),
+        "nsga2": lambda: optuna.samplers.NSGAIISampler(seed=seed),
+        "random": lambda: optuna.samplers.RandomSampler(seed=seed),
+        "recipe": lambda: RecipeSampler(
+            multivariate_trials=config.recipe_multivariate,
+            multivariate=_tpe(seed, multivariate=True, startup=MOTPE_STARTUP_TRIALS),
+            independent=_tpe(seed, multivariate=False, startup=MOTPE_STARTUP_TRIALS),
+        ),
+    }
+    return samplers[config.sampler]()
+
+
+def _tpe(seed: int, *, multivariate: bool, startup: int) -> optuna.samplers.TPESampler:
+    # constant_liar penalises RUNNING trials so that parallel workers do not propose duplicates.
+    return optuna.samplers.TPESampler(
+        seed=seed, multivariate=multivariate, n_startup_trials=startup, constant_liar=True
+    )
+
+
+class RecipeSampler(BaseSampler):
+    """The paper's combination on one study: multivariate MOTPE first, then independent MOTPE.
+
+    The switch happens when the study holds ``multivariate_trials`` finished trials, so it works
+    the same for any number of workers and across resumed runs.
+    """
+
+    def __init__(
+        self, *, multivariate_trials: int, multivariate: BaseSampler, independent: BaseSampler
+    ) -> None:
+        self._limit = multivariate_trials
+        self._multivariate = multivariate
+        self._independent = independent
+
+    def _active(self, study: Study) -> BaseSampler:
+        done = study._storage.get_n_trials(
+            study._study_id, state=(TrialState.COMPLETE, TrialState.FAIL, TrialState.PRUNED)
+        )
+        return self._multivariate if done < self._limit else self._independent
+
+    def infer_relative_search_space(self, study, trial):  # type: ignore[no-untyped-def]
+        return self._active(study).infer_relative_search_space(study, trial)
+
+    def sample_relative(self, study, trial, search_space):  # type: ignore[no-untyped-def]
+        return self._active(study).sample_relative(study, trial, search_space)
+
+    def sample_independent(self, study, trial, param_name, param_distribution):  # type: ignore[no-untyped-def]
+        return self._active(study).sample_independent(study, trial, param_name, param_distribution)
+
+    def before_trial(self, study: Study, trial: FrozenTrial) -> None:
+        self._active(study).before_trial(study, trial)
+
+    def after_trial(self, study, trial, state, values):  # type: ignore[no-untyped-def]
+        self._active(study).after_trial(study, trial, state, values)
+
+
+def create_study(config: StudyConfig, *, worker: int = 0) -> Study:
+    """Create or load the study of a config (``load_if_exists``: a second run resumes it)."""
+    storage = open_storage(
+        config.storage_url,
+        heartbeat_interval=config.heartbeat_interval,
+        grace_period=config.grace_period,
+    )
+    directions = ["maximize"] * (N_OBJECTIVES if config.multi_objective else 1)
+    study = optuna.create_study(
+        storage=storage,
+        study_name=config.name,
+        directions=directions,
+        sampler=make_sampler(config, worker=worker),
+        load_if_exists=True,
+    )
+    expected = [StudyDirection.MAXIMIZE] * len(directions)
+    if study.directions != expected:
+        raise QwalkError(
+            f"study {config.name!r} exists with {len(study.directions)} objective(s); "
+            f"sampler {config.sampler!r} needs {len(directions)}: choose another --study name"
+        )
+    if worker == 0:
+        study.set_user_attr("robot", config.robot)
+        study.set_user_attr("sampler", config.sampler)
+        if config.multi_objective:
+            study.set_metric_names(list(DIRECTIONS))
+    return study
+
+
+def suggest_params(trial: optuna.Trial, robot: Robot) -> WalkParams:
+    """Sample the robot's search space; every other parameter keeps the robot's default."""
+    suggested = {
+        name: trial.suggest_float(name, low, high)
+        for name, (low, high) in robot.search_space.items()
+    }
+    return robot.default_params.replace(**suggested)
+
+
+def make_objective(robot: Robot, config: StudyConfig) -> Callable[[optuna.Trial], object]:
+    def objective(trial: optuna.Trial) -> object:
+        trial.set_user_attr(WORKER_ATTR, f"{socket.gethostname()}:{os.getpid()}")
+        params = suggest_params(trial, robot)
+        result = evaluate(robot, params, protocol=config.protocol, seed=config.seed)
+        _store_details(trial, params, result)
+        return result.objectives if config.multi_objective else result.scalarized
+
+    return objective
+
+
+def _store_details(trial: optuna.Trial, params: WalkParams, result: EvaluationResult) -> None:
+    """Per-direction details as user attributes, which optuna-dashboard shows."""
+    trial.set_user_attr("scalarized", result.scalarized)
+    trial.set_user_attr("standing", result.standing)
+    trial.set_user_attr("reason", result.reason)
+    trial.set_user_attr("sim_seconds", result.sim_seconds)
+    trial.set_user_attr("wall_seconds", result.wall_seconds)
+    trial.set_user_attr("walk_params", params.to_dict())
+    for name in DIRECTIONS:
+        runs = [run for run in result.runs if run.direction == name]
+        trial.set_user_attr(f"{name}_max_speed", result.max_speeds[name])
+        trial.set_user_attr(
+            f"{name}_runs",
+            [
+                {
+                    "commanded": round(run.commanded, 4),
+                    "achieved": round(run.achieved, 4),
+                    "fell": run.fell,
+                    "sideways_drift": round(run.sideways_drift, 4),
+                    "yaw_drift": round(run.yaw_drift, 4),
+                    "reason": run.reason,
+                }
+                for run in runs
+            ],
+        )
+
+
+def fail_orphaned_trials(study: Study) -> list[int]:
+    """Fail RUNNING trials whose worker process on this host no longer exists.
+
+    This covers storages without heartbeats (journal files) and saves an RDB study from waiting out
+    the grace period after a local kill -9. Returns the failed trial numbers.
+    """
+    host = socket.gethostname()
+    failed = []
+    for trial in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,)):
+        worker_host, _, pid = str(trial.user_attrs.get(WORKER_ATTR, "")).partition(":")
+        orphaned = worker_host == host and pid.isdigit() and not _process_alive(int(pid))
+        if orphaned and study._storage.set_trial_state_values(trial._trial_id, TrialState.FAIL):
+            failed.append(trial.number)
+    return failed
+
+
+def _process_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def run_worker(config: StudyConfig, worker: int, n_trials: int) -> None:
+    """One worker process: load the study and run its share of trials."""
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    robot = load_robot(config.robot)
+    study = create_study(config, worker=worker)
+    # A crash inside one trial fails that trial only: the study and every stored trial go on.
+    study.optimize(make_objective(robot, config), n_trials=n_trials, catch=(Exception,))
+
+
+@dataclass(frozen=True, kw_only=True)
+class Progress:
+    """A snapshot of a study for the progress bar."""
+
+    finished: int
+    complete: int
+    failed: int
+    running: int
+    best_scalarized: float
+    pareto_size: int
+
+
+def snapshot(study: Study) -> Progress:
+    trials = study.get_trials(deepcopy=False)
+    complete = [t for t in trials if t.state == TrialState.COMPLETE]
+    failed = sum(t.state == TrialState.FAIL for t in trials)
+    best = max((trial_scalarized(t) for t in complete), default=0.0)
+    pareto = (
+        len(study.best_trials) if complete and len(study.directions) > 1 else int(bool(complete))
+    )
+    return Progress(
+        finished=len(complete) + failed,
+        complete=len(complete),
+        failed=failed,
+        running=sum(t.state == TrialState.RUNNING for t in trials),
+        best_scalarized=best,
+        pareto_size=pareto,
+    )
+
+
+def trial_scalarized(trial: FrozenTrial) -> float:
+    if len(trial.values or ()) == N_OBJECTIVES:
+        return scalarize(dict(zip(DIRECTIONS, trial.values, strict=True)))
+    return float(trial.values[0]) if trial.values else 0.0
+
+
+@dataclass(frozen=True, kw_only=True)
+class OptimizeResult:
+    progress: Progress
+    lost_workers: int
+    """Worker processes that ended abnormally (killed, crashed); their trials are failed."""
+
+
+def optimize(
+    config: StudyConfig, *, on_progress: Callable[[Progress], None] | None = None
+) -> OptimizeResult:
+    """Run ``config.trials`` more trials on the study with ``config.jobs`` worker processes."""
+    robot = load_robot(config.robot)  # fail fast on a bad robot before any worker starts
+    study = create_study(config)
+    fail_orphaned_trials(study)
+    for params in config.enqueue:
+        study.enqueue_trial(
+            {name: getattr(params, name) for name in robot.search_space}, skip_if_exists=True
+        )
+    shares = [
+        config.trials // config.jobs + (i < config.trials % config.jobs) for i in range(config.jobs)
+    ]
+    context = multiprocessing.get_context("spawn")
+    workers = [
+        context.Process(target=run_worker, args=(config, i, share), daemon=False)
+        for i, share in enumerate(shares)
+        if share
+    ]
+    for process in workers:
+        process.start()
+    try:
+        while any(process.is_alive() for process in workers):
+            if on_progress:
+                on_progress(snapshot(study))
+            time.sleep(1.0)
+    finally:
+        for process in workers:
+            process.join()
+    fail_orphaned_trials(study)
+    final = snapshot(study)
+    if on_progress:
+        on_progress(final)
+    return OptimizeResult(
+        progress=final, lost_workers=sum(process.exitcode != 0 for process in workers)
+    )
+
+
+def best_trial(study: Study) -> FrozenTrial:
+    """The Pareto trial with the highest scalarization (the best trial for one objective)."""
+    candidates = study.best_trials if len(study.directions) > 1 else [study.best_trial]
+    if not candidates:
+        raise QwalkError(f"study {study.study_name!r} has no completed trial yet")
+    return max(candidates, key=trial_scalarized)
+
+
+def trial_params(trial: FrozenTrial, robot: Robot | None) -> WalkParams:
+    """The full parameter set of a trial: stored with it, or rebuilt from the robot's defaults."""
+    if "walk_params" in trial.user_attrs:
+        return WalkParams.from_dict(trial.user_attrs["walk_params"])
+    if robot is None:
+        raise QwalkError(f"trial {trial.number} stores no full parameter set; pass --robot")
+    return robot.default_params.replace(**trial.params)
+
+
+def load_existing_study(name: str, storage_url: str) -> Study:
+    storage = open_storage(storage_url)
+    names = [summary.study_name for summary in optuna.get_all_study_summaries(storage)]
+    if name not in names:
+        choices = ", ".join(names) or "none"
+        raise QwalkError(f"no study {name!r} in {storage_url}; studies there: {choices}")
+    return optuna.load_study(study_name=name, storage=storage)
+
+
+logging.getLogger("optuna").propagate = False
+# Per-trial INFO lines would drown the progress bar; the trials' details are in the storage.
+optuna.logging.set_verbosity(optuna.logging.WARNING)
+# Heartbeats and metric names are stable in use; Optuna still labels them experimental.
+warnings.filterwarnings("ignore", category=optuna.exceptions.ExperimentalWarning)

@@ -1,0 +1,125 @@
+"""The command line, in-process through ``main(argv)``: results and one-line errors."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from qwalk.cli.main import main
+from qwalk.robots.robot import list_robots
+
+
+def _one_line_error(capsys: pytest.CaptureFixture[str], argv: list[str]) -> str:
+    assert main(argv) == 2
+    captured = capsys.readouterr()
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1, captured.err
+    assert "Traceback" not in captured.err
+    assert lines[0].startswith("qwalk: error: ")
+    return lines[0]
+
+
+@pytest.fixture
+def bad_yaml(tmp_path: Path) -> Path:
+    path = tmp_path / "bad.yaml"
+    path.write_text("freq: [1, 2\n")
+    return path
+
+
+@pytest.fixture
+def out_of_range(tmp_path: Path) -> Path:
+    path = tmp_path / "range.yaml"
+    path.write_text("freq: 7.0\n")
+    return path
+
+
+def test_unknown_robot(capsys: pytest.CaptureFixture[str]) -> None:
+    line = _one_line_error(capsys, ["optimize", "--robot", "robbie", "--trials", "1"])
+    assert "unknown robot 'robbie'" in line and "wolfgang" in line
+
+
+def test_unknown_sampler(capsys: pytest.CaptureFixture[str]) -> None:
+    line = _one_line_error(capsys, ["optimize", "--sampler", "gridzilla"])
+    assert line == (
+        "qwalk: error: unknown sampler 'gridzilla'; choose one of "
+        "motpe, mmotpe, nsga2, random, recipe, tpe, mtpe, cmaes"
+    )
+
+
+@pytest.mark.parametrize("url", ["sqlite:/relative.db", "mongodb://host/db", "no-scheme"])
+def test_malformed_storage_url(capsys: pytest.CaptureFixture[str], url: str) -> None:
+    line = _one_line_error(capsys, ["optimize", "--trials", "1", "--storage", url])
+    assert "storage URL" in line and url in line
+
+
+def test_missing_parameter_file(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    missing = tmp_path / "nope.yaml"
+    line = _one_line_error(capsys, ["evaluate", "--params", str(missing)])
+    assert str(missing) in line and "not found" in line
+
+
+def test_bad_yaml(capsys: pytest.CaptureFixture[str], bad_yaml: Path) -> None:
+    line = _one_line_error(capsys, ["evaluate", "--params", str(bad_yaml)])
+    assert str(bad_yaml) in line and "YAML" in line
+
+
+def test_out_of_range_parameter(capsys: pytest.CaptureFixture[str], out_of_range: Path) -> None:
+    line = _one_line_error(capsys, ["evaluate", "--params", str(out_of_range)])
+    assert "'freq'" in line and "bounds" in line
+
+
+def test_zero_trials(capsys: pytest.CaptureFixture[str]) -> None:
+    line = _one_line_error(capsys, ["optimize", "--trials", "0"])
+    assert line == "qwalk: error: --trials must be at least 1, got 0"
+
+
+def test_usage_error_is_one_line_too(capsys: pytest.CaptureFixture[str]) -> None:
+    line = _one_line_error(capsys, ["optimize", "--trials", "many"])
+    assert "invalid int value" in line
+
+
+def test_export_of_a_missing_study(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    url = f"journal:///{tmp_path}/empty.log"
+    line = _one_line_error(capsys, ["export", "--study", "ghost", "--storage", url])
+    assert "no study 'ghost'" in line
+
+
+def test_robots_lists_every_built_in_robot(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["robots", "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert [row["name"] for row in rows] == list_robots()
+    wolfgang = next(row for row in rows if row["name"] == "wolfgang")
+    assert wolfgang["dof"] == 20
+    assert wolfgang["mass"] == pytest.approx(6.12, rel=0.03)
+
+
+def test_walk_reports_distance_and_speed(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["walk", "--cmd", "0.2", "0", "0", "--seconds", "4", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["fell"] is False
+    assert report["displacement"][0] > 0.4
+
+
+def test_evaluate_prints_the_table_with_the_paper_value(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["evaluate", "--protocol", "fast"]) == 0
+    out = capsys.readouterr().out
+    assert "forward" in out and "0.48" in out, "Table 2's Wolfgang forward speed is shown"
+
+
+def test_plot_writes_a_png(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    out = tmp_path / "traj.png"
+    assert main(["plot", "--cmd", "0.2", "0", "0", "--seconds", "2", "--out", str(out)]) == 0
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_bad_stabilizer_setting(capsys: pytest.CaptureFixture[str]) -> None:
+    line = _one_line_error(capsys, ["walk", "--seconds", "1", "--stabilizer-set", "bogus=1"])
+    assert "unknown stabilizer config key 'bogus'" in line
+
+
+def test_walk_with_the_stabilizer_on(capsys: pytest.CaptureFixture[str]) -> None:
+    argv = ["walk", "--seconds", "4", "--stabilizer-set", "pid.mode=orientation", "--json"]
+    assert main(argv) == 0
+    assert json.loads(capsys.readouterr().out)["fell"] is False

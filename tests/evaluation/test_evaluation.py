@@ -1,0 +1,115 @@
+"""The trial protocol on real MuJoCo: determinism, early exit, and the fast ladder's agreement."""
+
+from __future__ import annotations
+
+import re
+import shutil
+from pathlib import Path
+
+import pytest
+
+from qwalk.evaluation.protocol import DIRECTIONS, ProtocolConfig, evaluate, scalarize
+from qwalk.robots.robot import load_robot
+
+WOLFGANG = load_robot("wolfgang")
+MODELS = Path(__file__).resolve().parents[2] / "models"
+
+REFERENCE_SETS = {
+    "default": {},
+    "tall_wide_swing": {"trunk_height": 0.41, "trunk_swing": 0.35},
+    "fast_steps_long_double_support": {"freq": 2.3, "double_support_ratio": 0.1},
+}
+"""Parameter sets around the Wolfgang defaults on which both speed searches agree."""
+DIP_SET = {"freq": 1.6, "foot_rise": 0.07}
+"""A set whose paper ladder stops early sideways at a dip of noise (0.215 m/s); the coarse stride
+steps over the dip and finds 0.24 m/s, one increment and a millimetre per second higher."""
+
+
+def _comparable(result) -> dict:  # type: ignore[no-untyped-def]
+    data = result.to_dict()
+    data.pop("wall_seconds")
+    data.pop("engine_seconds")
+    data.pop("ik_seconds")
+    return data
+
+
+def test_scalarization_is_the_papers() -> None:
+    speeds = {"forward": 0.4, "backward": 0.3, "sideward": 0.1, "turn": 1.0}
+    assert scalarize(speeds) == pytest.approx(0.4 + 0.3 + 2 * 0.1 + 0.2 * 1.0)
+
+
+def test_distance_factor_is_the_ramp_integral() -> None:
+    config = ProtocolConfig()
+    assert config.distance_factor == pytest.approx(7.5)
+    assert config.ramp_seconds == pytest.approx(10.0)
+
+
+def test_same_parameters_and_seed_give_the_same_numbers() -> None:
+    first = evaluate(WOLFGANG, WOLFGANG.default_params, protocol="fast", seed=3)
+    second = evaluate(WOLFGANG, WOLFGANG.default_params, protocol="fast", seed=3)
+    assert _comparable(first) == _comparable(second)
+    assert first.standing
+    assert first.max_speeds["forward"] > 0.3
+
+
+def test_a_set_that_falls_at_once_scores_zero_quickly() -> None:
+    leaning_back = WOLFGANG.default_params.replace(trunk_pitch=-0.5)
+    result = evaluate(WOLFGANG, leaning_back, protocol="paper")
+    assert not result.standing
+    assert result.reason.startswith("not standing: fell")
+    assert result.objectives == (0.0, 0.0, 0.0, 0.0)
+    assert result.scalarized == 0.0
+    assert len(result.runs) == 1
+    assert result.sim_seconds <= ProtocolConfig().standing_seconds
+
+
+def test_runs_record_commanded_achieved_and_drift() -> None:
+    result = evaluate(WOLFGANG, WOLFGANG.default_params, protocol="fast", directions=("sideward",))
+    sideward = [run for run in result.runs if run.direction == "sideward"]
+    assert sideward, "the sideward ladder ran"
+    increment = ProtocolConfig().increments["sideward"]
+    assert all(
+        run.commanded / increment == pytest.approx(round(run.commanded / increment))
+        for run in sideward
+    )
+    walked = [run for run in sideward if not run.fell]
+    assert max(run.achieved for run in walked) == pytest.approx(result.max_speeds["sideward"])
+    assert all(run.sideways_drift >= 0.0 for run in sideward)
+    assert result.max_speeds["forward"] == 0.0, "directions not asked for are not run"
+
+
+def test_a_diverging_simulation_counts_as_a_fall_and_never_raises(tmp_path: Path) -> None:
+    # Servos a million times too stiff for a 2 ms step: MuJoCo's integration blows up.
+    source = MODELS / "wolfgang"
+    xml = (source / "wolfgang.xml").read_text()
+    stiff = re.sub(
+        r'kp="([0-9.]+)" forcerange="-([0-9.]+) ([0-9.]+)"', 'kp="4.5e7" forcerange="-1e7 1e7"', xml
+    )
+    assert stiff != xml
+    (tmp_path / "wolfgang.xml").write_text(stiff)
+    shutil.copy(source / "robot.yaml", tmp_path / "robot.yaml")
+    unstable = load_robot(tmp_path)
+    result = evaluate(unstable, unstable.default_params, protocol="fast")
+    assert result.scalarized == 0.0
+    assert any("diverged" in run.reason or "fell" in run.reason for run in result.runs)
+
+
+@pytest.mark.parametrize("name", sorted(REFERENCE_SETS))
+def test_fast_search_finds_the_paper_speed_within_one_increment(name: str) -> None:
+    params = WOLFGANG.default_params.replace(**REFERENCE_SETS[name])
+    paper = evaluate(WOLFGANG, params, protocol="paper")
+    fast = evaluate(WOLFGANG, params, protocol="fast")
+    increments = ProtocolConfig().increments
+    for direction in DIRECTIONS:
+        assert fast.max_speeds[direction] == pytest.approx(
+            paper.max_speeds[direction], abs=increments[direction]
+        ), direction
+    assert len(fast.runs) < len(paper.runs)
+
+
+def test_fast_search_is_never_lower_than_the_paper_where_the_ladder_dips() -> None:
+    params = WOLFGANG.default_params.replace(**DIP_SET)
+    paper = evaluate(WOLFGANG, params, protocol="paper", directions=("sideward",))
+    fast = evaluate(WOLFGANG, params, protocol="fast", directions=("sideward",))
+    increment = ProtocolConfig().increments["sideward"]
+    assert fast.max_speeds["sideward"] >= paper.max_speeds["sideward"] - increment

@@ -1,0 +1,152 @@
+"""Both robots stand and walk in MuJoCo under the WalkController with their default parameters."""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from qwalk.control.controller import WalkController
+from qwalk.envs.quintic_walk import QuinticWalkEnv
+from qwalk.evaluation.walk import run_walk
+from qwalk.robots.robot import load_robot
+
+ROBOTS = ("wolfgang", "op3")
+WALK_SECONDS = 10.0
+STAND_SECONDS = 5.0
+MIN_FRACTION = 0.75
+"""Share of the commanded distance (or angle) a walk must cover."""
+WOLFGANG_HEIGHT = 0.83
+"""[m] The speeds below are Wolfgang's; another robot's linear speeds scale with its height."""
+WALKS: dict[str, tuple[tuple[float, float, float], int, float]] = {
+    "forward": ((0.15, 0.0, 0.0), 0, 1.0),
+    "backward": ((-0.1, 0.0, 0.0), 0, -1.0),
+    "sideways": ((0.0, 0.05, 0.0), 1, 1.0),
+    "turning": ((0.0, 0.0, 0.5), 2, 1.0),
+}
+"""Name -> (command (vx [m/s], vy [m/s], wz [rad/s]) for Wolfgang, measured axis
+(0 forward, 1 left, 2 yaw), sign along it)."""
+STAND_DRIFT_LIMIT = 0.02
+"""[m] How far the trunk may drift while standing 5 s."""
+IK_POSITION_LIMIT = 1e-3
+"""[m] Sole position error of the IK over a walk, by forward kinematics."""
+IK_ROTATION_LIMIT = 0.01
+"""[rad] Sole rotation error of the IK over a walk."""
+IK_WALK_SECONDS = 3.0
+
+
+def scaled_command(robot_name: str, command: tuple[float, float, float]) -> tuple[float, ...]:
+    """Wolfgang's command for ``robot_name``: vx, vy times height / 0.83 m; wz unchanged."""
+    scale = load_robot(robot_name).height / WOLFGANG_HEIGHT
+    vx, vy, wz = command
+    return (vx * scale, vy * scale, wz)
+
+
+def test_op3_speed_scale() -> None:
+    """The OP3 walks at 0.61 of Wolfgang's linear speeds (0.51 m / 0.83 m); turning unscaled."""
+    expected = (0.0922, 0.0307, 0.5)
+    assert scaled_command("op3", (0.15, 0.05, 0.5)) == pytest.approx(expected, abs=1e-4)
+
+
+@pytest.mark.parametrize("robot_name", ROBOTS)
+def test_stands_on_grass_with_the_walk_idle(robot_name: str) -> None:
+    robot = load_robot(robot_name)
+    env = QuinticWalkEnv(robot)
+    controller = WalkController(robot, control_dt=env.dt)
+    controller.stop = True
+    obs, info = env.reset(seed=0)
+    start = info["base_pos"]
+    for _ in range(round(STAND_SECONDS / env.dt)):
+        obs, _, terminated, _, info = env.step(controller.act(obs))
+        assert not terminated
+    assert info["sim_time"] == pytest.approx(STAND_SECONDS)
+    assert np.linalg.norm(info["base_pos"][:2] - start[:2]) < STAND_DRIFT_LIMIT
+    assert info["base_pos"][2] == pytest.approx(start[2], abs=STAND_DRIFT_LIMIT)
+    assert controller.last_output.state.name == "IDLE"
+
+
+@pytest.mark.parametrize("walk", WALKS)
+@pytest.mark.parametrize("robot_name", ROBOTS)
+def test_walks_and_covers_the_commanded_distance(robot_name: str, walk: str) -> None:
+    wolfgang_command, axis, sign = WALKS[walk]
+    command = scaled_command(robot_name, wolfgang_command)
+    report = run_walk(robot_name, None, command, WALK_SECONDS)
+    assert not report.fell
+    assert report.sim_time == pytest.approx(WALK_SECONDS)
+    achieved = (*report.displacement, report.yaw)[axis]
+    commanded = command[axis] * WALK_SECONDS
+    assert sign * commanded > 0
+    assert achieved / commanded >= MIN_FRACTION, f"covered {achieved:.3f} of {commanded:.3f}"
+
+
+@pytest.mark.parametrize("robot_name", ROBOTS)
+def test_ik_reaches_the_engine_targets_over_a_walk(robot_name: str) -> None:
+    """Every tick of a walk in all four directions: FK of the IK angles vs the engine's soles."""
+    robot = load_robot(robot_name)
+    controller = WalkController(robot)
+    model = robot.make_model()
+    data = mujoco.MjData(model)
+    legs = robot.leg_joints["left"] + robot.leg_joints["right"]
+    leg_qpos = [model.joint(name).qposadr[0] for name in legs]
+    trunk = model.body(robot.trunk_body).id
+    soles = [model.site(robot.sole_sites[side]).id for side in ("left", "right")]
+    worst_position = worst_rotation = 0.0
+    for wolfgang_command, _, _ in WALKS.values():
+        command = np.array(scaled_command(robot_name, wolfgang_command))
+        controller.reset()
+        for _ in range(round(IK_WALK_SECONDS / controller.control_dt)):
+            controller.act({"command": command})
+            data.qpos[leg_qpos] = controller.last_ik.q
+            mujoco.mj_kinematics(model, data)
+            world_to_trunk = _pose(data.xpos[trunk], data.xmat[trunk])
+            targets = controller.last_output.trunk_to_soles()
+            for site, target in zip(soles, targets, strict=True):
+                trunk_to_sole = np.linalg.inv(world_to_trunk) @ _pose(
+                    data.site_xpos[site], data.site_xmat[site]
+                )
+                worst_position = max(
+                    worst_position, float(np.linalg.norm(trunk_to_sole[:3, 3] - target[:3, 3]))
+                )
+                worst_rotation = max(worst_rotation, _angle(trunk_to_sole[:3, :3], target[:3, :3]))
+    assert worst_position < IK_POSITION_LIMIT
+    assert worst_rotation < IK_ROTATION_LIMIT
+
+
+@pytest.mark.parametrize("robot_name", [*ROBOTS, "nao"])
+def test_plan_gives_the_targets_of_act_tick_by_tick(robot_name: str) -> None:
+    """The trial's batched open-loop path: one `plan` per chunk equals an `act` per tick."""
+    robot = load_robot(robot_name)
+    acting, planning = WalkController(robot), WalkController(robot)
+    for command, stop in (((0.2, 0.05, 0.3), False), ((0.1, 0.0, 0.0), False), ((0, 0, 0), True)):
+        acting.stop = planning.stop = stop
+        expected = np.array([acting.act({"command": command}) for _ in range(150)])
+        actions, ik_errors = planning.plan(150, command)
+        assert actions.shape == expected.shape
+        assert np.abs(actions - expected).max() < 2e-3
+        assert ik_errors.max() < IK_POSITION_LIMIT
+    assert planning.engine.odometry == pytest.approx(acting.engine.odometry, abs=1e-12)
+
+
+def test_run_walk_writes_a_video(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    path = tmp_path / "walk.mp4"
+    report = run_walk("wolfgang", None, (0.1, 0.0, 0.0), 0.4, video=path)
+    assert path.stat().st_size > 0
+    assert report.video == str(path)
+    assert report.ticks == 50
+    assert report.to_dict()["real_time_factor"] == pytest.approx(report.real_time_factor)
+    assert "wolfgang" in report.summary()
+
+
+def _pose(position: np.ndarray, xmat: np.ndarray) -> np.ndarray:
+    pose = np.eye(4)
+    pose[:3, :3] = xmat.reshape(3, 3)
+    pose[:3, 3] = position
+    return pose
+
+
+def _angle(rotation: np.ndarray, target: np.ndarray) -> float:
+    """[rad] Angle of the rotation between two rotation matrices."""
+    cos = (np.trace(rotation.T @ target) - 1.0) / 2.0
+    return math.acos(max(-1.0, min(1.0, cos)))

@@ -1,0 +1,92 @@
+"""Committed baselines: the files written from a study, the CI guard, and the velocity table."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import optuna
+import pytest
+import yaml
+
+from qwalk.cli.main import main
+from qwalk.evaluation.protocol import DIRECTIONS, scalarize
+from qwalk.gait.params import WalkParams
+from qwalk.optimize.baseline import (
+    Summary,
+    _candidates,
+    committed_baselines,
+    guard,
+    velocity_table,
+    write_baseline,
+)
+from qwalk.optimize.study import trial_scalarized
+from qwalk.robots.robot import load_robot
+
+
+@pytest.fixture(scope="module")
+def baseline(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    root = tmp_path_factory.mktemp("studies")
+    url = f"journal:///{root}/study.log"
+    defaults = root / "defaults.yaml"
+    load_robot("wolfgang").default_params.to_yaml(defaults)
+    argv = ["optimize", "--robot", "wolfgang", "--storage", url, "--study", "tiny"]
+    assert main([*argv, "--sampler", "motpe", "--trials", "2", "--enqueue", str(defaults)]) == 0
+    write_baseline("wolfgang", "tiny", url, root / "wolfgang")
+    return root
+
+
+def test_a_baseline_folder_has_every_file(baseline: Path) -> None:
+    folder = baseline / "wolfgang"
+    for name in ("best.yaml", "summary.yaml", "pareto.csv", "pareto.png", "history.png"):
+        assert (folder / name).stat().st_size > 0, name
+    summary = Summary.from_yaml(folder / "summary.yaml")
+    assert summary.trials_complete == 2
+    assert summary.sampler == "motpe"
+    assert summary.max_speeds["forward"] > 0.3, "the enqueued hand-tuned walk is the best"
+    WalkParams.from_yaml(folder / "best.yaml")
+    assert committed_baselines(baseline) == [folder]
+
+
+def test_the_guard_reproduces_the_record_and_catches_a_regression(baseline: Path) -> None:
+    folder = baseline / "wolfgang"
+    results = guard(folder)
+    assert all(result.passed for result in results)
+    recorded = Summary.from_yaml(folder / "summary.yaml").max_speeds
+    assert {r.direction: r.achieved for r in results} == pytest.approx(recorded, abs=1e-4)
+
+    summary = yaml.safe_load((folder / "summary.yaml").read_text())
+    summary["max_speeds"]["sideward"] *= 2.0
+    inflated = baseline / "inflated" / "wolfgang"
+    inflated.mkdir(parents=True)
+    (inflated / "summary.yaml").write_text(yaml.safe_dump(summary))
+    (inflated / "best.yaml").write_text((folder / "best.yaml").read_text())
+    assert main(["guard", "--studies", str(inflated.parent)]) == 1
+
+
+def test_velocity_table_shows_ours_beside_the_paper(baseline: Path) -> None:
+    table = velocity_table(baseline)
+    row = next(line for line in table.splitlines() if line.startswith("| wolfgang"))
+    assert "Hamburg Bit-Bots" in row and "(0.48)" in row and "(1.89)" in row
+
+
+def test_sampler_comparison_resumes_and_tabulates(tmp_path: Path) -> None:
+    from qwalk.optimize.baseline import compare_samplers
+
+    runs = (("cmaes", 2), ("random", 3))
+    table = compare_samplers("wolfgang", tmp_path, runs=runs, jobs=1)
+    rows = [line.split("|")[1:4] for line in table.splitlines()[2:]]
+    assert [(r[0].strip(), int(r[1])) for r in rows] == [("cmaes", 2), ("random", 3)]
+    logs = sorted(path.name for path in tmp_path.glob("*.log"))
+    assert logs == ["wolfgang-cmaes-2.log", "wolfgang-random-3.log"]
+    assert compare_samplers("wolfgang", tmp_path, runs=runs, jobs=1) == table, "nothing re-run"
+
+
+def test_a_baseline_walks_every_way_even_where_a_lopsided_gait_scalarizes_higher() -> None:
+    study = optuna.create_study(directions=["maximize"] * 4)
+    lopsided, balanced = (0.0, 0.6, 0.5, 3.0), (0.3, 0.3, 0.2, 1.0)
+    for values in (lopsided, balanced, (0.1, 0.1, 0.1, 0.5)):
+        study.add_trial(optuna.trial.create_trial(values=list(values)))
+    speeds = [dict(zip(DIRECTIONS, values, strict=True)) for values in (lopsided, balanced)]
+    assert scalarize(speeds[0]) > scalarize(speeds[1])
+    chosen = _candidates(study.best_trials, trial_scalarized)
+    assert [tuple(trial.values) for trial in chosen] == [balanced]

@@ -1,0 +1,472 @@
+"""Tests of qwalk.robots.urdf and qwalk.robots.derive: URDF import, detection, errors, derived
+ranges, optimize.
+
+Every URDF here is written by the tests (primitive shapes, one STL made with trimesh).
+"""
+
+from __future__ import annotations
+
+import math
+import textwrap
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import optuna
+import pytest
+import trimesh
+
+from qwalk.cli.main import main
+from qwalk.control.controller import WalkController
+from qwalk.envs.quintic_walk import QuinticWalkEnv
+from qwalk.errors import RobotError
+from qwalk.evaluation.walk import run_walk
+from qwalk.robots.derive import (
+    DEFAULT_FOOT_RISE_RATIO,
+    DEFAULT_HEIGHT_RATIO,
+    derive_search_space,
+    stance_height_limit,
+)
+from qwalk.robots.robot import (
+    COMMON_SEARCH_SPACE,
+    ROBOT_SEARCH_KEYS,
+    Robot,
+    list_robots,
+    load_robot,
+)
+from qwalk.robots.urdf import ARMATURE_PER_TORQUE, SERVO_SATURATION_ERROR
+
+STAND_SECONDS = 5.0
+WALK_SECONDS = 10.0
+WALK_COMMAND = (0.05, 0.0, 0.0)
+MIN_FORWARD = 0.5 * WALK_COMMAND[0] * WALK_SECONDS
+"""[m] A forward walk must cover half the commanded distance."""
+STAND_DRIFT = 0.02
+"""[m] How far the trunk may move while standing."""
+EFFORT, VELOCITY = 6.0, 6.0  # [N m], [rad/s] of the leg servos
+ARM_EFFORT = 2.0
+LEG = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
+LINK_MASSES = {
+    "torso": 1.6,
+    "hip_yaw_link": 0.1,
+    "hip_roll_link": 0.1,
+    "thigh": 0.3,
+    "shank": 0.25,
+    "ankle": 0.05,
+    "foot": 0.15,
+    "upper_arm": 0.15,
+}
+
+
+# --- URDF writing -----------------------------------------------------------------------------
+
+
+def _xyz(v: tuple[float, float, float]) -> str:
+    return " ".join(f"{x:g}" for x in v)
+
+
+def _inertial(mass: float, size: tuple[float, float, float], xyz=(0.0, 0.0, 0.0)) -> str:
+    x, y, z = size
+    ixx, iyy, izz = (mass * (b * b + c * c) / 12 for b, c in ((y, z), (x, z), (x, y)))
+    return (
+        f'<inertial><origin xyz="{_xyz(xyz)}"/><mass value="{mass:g}"/>'
+        f'<inertia ixx="{ixx:.6g}" iyy="{iyy:.6g}" izz="{izz:.6g}" ixy="0" ixz="0" iyz="0"/>'
+        "</inertial>"
+    )
+
+
+def _link(name: str, mass: float, size, xyz=(0.0, 0.0, 0.0), collision: str | None = "box") -> str:
+    inertial = _inertial(mass, size, xyz) if mass > 0 else ""
+    geometry = f'<box size="{_xyz(size)}"/>' if collision == "box" else collision
+    shape = (
+        f'<collision><origin xyz="{_xyz(xyz)}"/><geometry>{geometry}</geometry></collision>'
+        if geometry
+        else ""
+    )
+    return f'<link name="{name}">{inertial}{shape}</link>'
+
+
+def _joint(name, kind, parent, child, xyz, axis="0 1 0", lo=-1.5, hi=1.5, effort=EFFORT, extra=""):
+    limit = f'<limit lower="{lo}" upper="{hi}" effort="{effort}" velocity="{VELOCITY}"/>'
+    body = f'<axis xyz="{axis}"/>{limit}' if kind != "fixed" else ""
+    return (
+        f'<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
+        f'<origin xyz="{_xyz(xyz)}"/>{body}{extra}</joint>'
+    )
+
+
+def biped_urdf(
+    *,
+    name: str = "biped",
+    offset_hips: bool = False,
+    foot_mesh: str | None = None,
+    thigh_mesh: str | None = None,
+    legs: tuple[str, ...] = ("l", "r"),
+    world: str | None = None,
+    massless: tuple[str, ...] = (),
+    extra: str = "",
+) -> str:
+    """A 14-DoF biped (6 joints per leg, a shoulder per arm), trunk origin 0.31 m above the soles.
+
+    With ``offset_hips`` the hip pitch axis lies 25 mm below and 10 mm in front of the yaw and
+    roll axes (which then do not intersect either: roll sits 30 mm below yaw).
+    """
+    parts = [
+        f'<robot name="{name}">',
+        _link("torso", LINK_MASSES["torso"], (0.10, 0.16, 0.18), (0.0, 0.0, 0.1)),
+        '<link name="imu_link"/>',
+        _joint("imu_joint", "fixed", "torso", "imu_link", (0.0, 0.0, 0.05)),
+    ]
+    if world:
+        parts += ['<link name="world"/>', _joint("world_joint", world, "world", "torso", (0, 0, 0))]
+    for p in legs:
+        sy = 1.0 if p == "l" else -1.0
+
+        def mass(link: str) -> float:
+            return 0.0 if link in massless else LINK_MASSES[link]
+
+        foot = f'<mesh filename="{foot_mesh}"/>' if foot_mesh else "box"
+        thigh = f'<mesh filename="{thigh_mesh}"/>' if thigh_mesh else "box"
+        parts += [
+            _link(f"{p}_hip_yaw_link", mass("hip_yaw_link"), (0.03,) * 3, collision=None),
+            _joint(f"{p}_hip_yaw", "revolute", "torso", f"{p}_hip_yaw_link",
+                   (0.0, sy * 0.05, -0.03), "0 0 1", -1.0, 1.0),
+            _link(f"{p}_hip_roll_link", mass("hip_roll_link"), (0.03,) * 3, collision=None),
+            _joint(f"{p}_hip_roll", "revolute", f"{p}_hip_yaw_link", f"{p}_hip_roll_link",
+                   (0.0, 0.0, -0.03 if offset_hips else 0.0), "1 0 0", -0.8, 0.8),
+            _link(f"{p}_thigh", mass("thigh"), (0.04, 0.04, 0.12), (0.0, 0.0, -0.06), thigh),
+            _joint(f"{p}_hip_pitch", "revolute", f"{p}_hip_roll_link", f"{p}_thigh",
+                   (0.01, 0.0, -0.025) if offset_hips else (0.0, 0.0, 0.0), "0 1 0", -1.6, 1.6),
+            _link(f"{p}_shank", mass("shank"), (0.04, 0.04, 0.12), (0.0, 0.0, -0.06)),
+            _joint(f"{p}_knee", "revolute", f"{p}_thigh", f"{p}_shank",
+                   (0.0, 0.0, -0.12), "0 1 0", 0.0, 2.5),
+            _link(f"{p}_ankle", mass("ankle"), (0.02,) * 3, collision=None),
+            _joint(f"{p}_ankle_pitch", "revolute", f"{p}_shank", f"{p}_ankle",
+                   (0.0, 0.0, -0.12), "0 1 0"),
+            _link(f"{p}_foot", mass("foot"), (0.14, 0.08, 0.02), (0.01, 0.0, -0.03), foot),
+            _joint(f"{p}_ankle_roll", "revolute", f"{p}_ankle", f"{p}_foot",
+                   (0.0, 0.0, 0.0), "1 0 0", -0.8, 0.8),
+            _link(f"{p}_upper_arm", mass("upper_arm"), (0.03, 0.03, 0.14), (0.0, 0.0, -0.07)),
+            _joint(f"{p}_shoulder", "revolute", "torso", f"{p}_upper_arm",
+                   (0.0, sy * 0.1, 0.15), "0 1 0", -3.0, 3.0, ARM_EFFORT),
+        ]  # fmt: skip
+    parts += [extra, "</robot>"]
+    return "\n".join(parts)
+
+
+def write(tmp: Path, text: str, name: str = "robot.urdf") -> Path:
+    path = tmp / name
+    path.write_text(text)
+    return path
+
+
+def foot_stl(folder: Path) -> str:
+    """An STL of the foot box (0.14 x 0.08 x 0.02 m; the collision origin puts it in place)."""
+    mesh = trimesh.creation.box(extents=(0.14, 0.08, 0.02))
+    mesh.export(folder / "foot.stl")
+    return "foot.stl"
+
+
+@pytest.fixture(scope="module")
+def bipeds(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Robot]:
+    """The two test bipeds: intersecting hip axes (box feet), offset hips (mesh feet, thighs
+    with a missing mesh)."""
+    folder = tmp_path_factory.mktemp("bipeds")
+    plain = write(folder, biped_urdf(name="biped"), "biped.urdf")
+    offset = write(
+        folder,
+        biped_urdf(
+            name="offset_biped",
+            offset_hips=True,
+            foot_mesh=foot_stl(folder),
+            thigh_mesh="package://missing/thigh.stl",
+        ),
+        "offset_biped.urdf",
+    )
+    return {"biped": load_robot(plain), "offset_biped": load_robot(offset)}
+
+
+# --- import -----------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", ["biped", "offset_biped"])
+def test_detects_trunk_legs_soles_imu_and_arms(bipeds: dict[str, Robot], name: str) -> None:
+    robot = bipeds[name]
+    assert robot.name == name
+    assert robot.trunk_body == "torso"
+    assert robot.leg_joints == {
+        "left": tuple(f"l_{j}" for j in LEG),
+        "right": tuple(f"r_{j}" for j in LEG),
+    }
+    assert robot.arm_pose == {"l_shoulder": 0.0, "r_shoulder": 0.0}
+    assert robot.foot_size == pytest.approx((0.14, 0.08))
+    model = robot.make_model()
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    for side, body in (("left", "l_foot"), ("right", "r_foot")):
+        site = model.site(robot.sole_sites[side])
+        assert model.body(site.bodyid[0]).name == body
+        # The sole lies at the centre of the foot's bottom face, on the floor at q = 0.
+        assert data.site_xpos[site.id] - data.xpos[model.body(body).id] == pytest.approx(
+            (0.01, 0.0, -0.04), abs=1e-9
+        )
+        assert data.site_xpos[site.id][2] == pytest.approx(0.0, abs=1e-9)
+    imu = model.site(robot.imu_site)
+    assert model.body(imu.bodyid[0]).name == "torso"
+    assert imu.pos == pytest.approx((0.0, 0.0, 0.05))
+    sensors = {model.sensor(i).name for i in range(model.nsensor)}
+    assert {"imu_quat", "imu_gyro", "imu_acc"} <= sensors
+    assert {f"{s}_pressure_{c}" for s in "lr" for c in ("lf", "lb", "rf", "rb")} <= sensors
+    assert model.jnt_type[model.body("torso").jntadr[0]] == mujoco.mjtJoint.mjJNT_FREE
+    total = sum(LINK_MASSES.values()) * 2 - LINK_MASSES["torso"]
+    assert float(model.body_subtreemass[1]) == pytest.approx(total)
+
+
+def test_servos_come_from_the_urdf_limits(bipeds: dict[str, Robot]) -> None:
+    model = bipeds["biped"].make_model()
+    assert model.nu == 14
+    knee = model.actuator("l_knee")
+    assert knee.gainprm[0] == pytest.approx(EFFORT / SERVO_SATURATION_ERROR)
+    assert knee.forcerange == pytest.approx((-EFFORT, EFFORT))
+    assert knee.ctrlrange == pytest.approx((0.0, 2.5))
+    joint = model.joint("l_knee")
+    assert joint.damping[0] == pytest.approx(EFFORT / VELOCITY)
+    assert joint.armature[0] == pytest.approx(ARMATURE_PER_TORQUE * EFFORT)
+    assert model.actuator("l_shoulder").forcerange == pytest.approx((-ARM_EFFORT, ARM_EFFORT))
+
+
+def test_mesh_collisions_become_primitives(bipeds: dict[str, Robot]) -> None:
+    model = bipeds["offset_biped"].make_model()
+    foot = model.body("l_foot").id
+    geoms = [g for g in range(model.ngeom) if model.geom_bodyid[g] == foot]
+    # The foot's mesh became one box (its bounds), a foot geom (contype 1, conaffinity 1).
+    assert [model.geom_type[g] for g in geoms] == [mujoco.mjtGeom.mjGEOM_BOX]
+    assert model.geom_size[geoms[0]] == pytest.approx((0.07, 0.04, 0.01))
+    assert (model.geom_contype[geoms[0]], model.geom_conaffinity[geoms[0]]) == (1, 1)
+    # The thigh's missing mesh became a capsule from the hip to the knee.
+    thigh = [g for g in range(model.ngeom) if model.geom_bodyid[g] == model.body("l_thigh").id]
+    assert [model.geom_type[g] for g in thigh] == [mujoco.mjtGeom.mjGEOM_CAPSULE]
+    assert model.geom_size[thigh[0]][1] == pytest.approx(0.06)
+    assert (model.geom_contype[thigh[0]], model.geom_conaffinity[thigh[0]]) == (2, 0)
+
+
+def test_default_params_scale_with_the_leg(bipeds: dict[str, Robot]) -> None:
+    robot = bipeds["biped"]
+    top = stance_height_limit(robot)
+    assert top == pytest.approx(0.31, abs=1e-3)  # hip 0.03 + legs 0.24 + ankle to sole 0.04
+    params = robot.default_params
+    assert params.trunk_height == pytest.approx(DEFAULT_HEIGHT_RATIO * top, abs=1e-3)
+    assert params.foot_rise == pytest.approx(DEFAULT_FOOT_RISE_RATIO * top, abs=1e-3)
+    assert params.foot_distance == pytest.approx(0.10)  # the hip spacing
+    assert robot.standing_trunk_height == pytest.approx(params.trunk_height)
+    assert set(robot.search_space) == set(COMMON_SEARCH_SPACE) | set(ROBOT_SEARCH_KEYS)
+    lo, hi = robot.search_space["trunk_height"]
+    assert lo < params.trunk_height < hi == pytest.approx(top, abs=1e-3)
+
+
+@pytest.mark.parametrize("name", ["biped", "offset_biped"])
+def test_stands_five_seconds_and_walks_forward_ten(bipeds: dict[str, Robot], name: str) -> None:
+    robot = bipeds[name]
+    env = QuinticWalkEnv(robot)
+    controller = WalkController(robot, control_dt=env.dt)
+    controller.stop = True
+    obs, info = env.reset(seed=0)
+    start = info["base_pos"]
+    for _ in range(round(STAND_SECONDS / env.dt)):
+        obs, _, fell, _, info = env.step(controller.act(obs))
+        assert not fell
+    assert np.linalg.norm(info["base_pos"] - start) < STAND_DRIFT
+    weight = float(env.model.body_subtreemass[1]) * 9.81
+    assert obs["foot_pressure"].sum() == pytest.approx(weight, rel=0.1)
+    env.close()
+
+    report = run_walk(robot, None, WALK_COMMAND, WALK_SECONDS)
+    assert not report.fell
+    assert report.sim_time == pytest.approx(WALK_SECONDS)
+    assert report.displacement[0] > MIN_FORWARD
+    assert abs(report.yaw) < 0.2
+
+
+def test_override_yaml_names_trunk_soles_and_servos(tmp_path: Path) -> None:
+    # A massless root "base_link" fixed under the torso; the right shoulder mimics the left.
+    extra = _link("base_link", 0.0, (0.01,) * 3, collision=None) + _joint(
+        "base_joint", "fixed", "base_link", "torso", (0.0, 0.0, 0.02)
+    )
+    right_shoulder = (
+        '<child link="r_upper_arm"/><origin xyz="0 -0.1 0.15"/><axis xyz="0 1 0"/>'
+        '<limit lower="-3.0" upper="3.0" effort="2.0" velocity="6.0"/>'
+    )
+    text = biped_urdf(extra=extra)
+    assert right_shoulder in text
+    text = text.replace(
+        right_shoulder, right_shoulder + '<mimic joint="l_shoulder" multiplier="-1"/>'
+    )
+    urdf = write(tmp_path, text)
+    (tmp_path / "robot.urdf.yaml").write_text(
+        textwrap.dedent(
+            """\
+            trunk: torso
+            soles: {left: l_foot, right: r_foot}
+            team: Test Team
+            height: 0.6
+            arm_pose: {l_shoulder: 0.2}
+            kp: {l_knee: 40.0}
+            default_params: {freq: 2.2}
+            search_space: {foot_rise: [0.03, 0.06]}
+            """
+        )
+    )
+    robot = load_robot(urdf)
+    assert (robot.trunk_body, robot.team, robot.height) == ("torso", "Test Team", 0.6)
+    assert robot.arm_pose == {"l_shoulder": 0.2}
+    assert robot.default_params.freq == 2.2
+    assert robot.search_space["foot_rise"] == (0.03, 0.06)
+    model = robot.make_model()
+    assert model.body("base_link").parentid[0] == model.body("torso").id
+    assert model.actuator("l_knee").gainprm[0] == 40.0
+    assert model.neq == 1 and "r_shoulder" not in robot.actuator_joints
+
+
+# --- errors -----------------------------------------------------------------------------------
+
+
+def test_no_such_file(tmp_path: Path) -> None:
+    with pytest.raises(RobotError, match=r"^.*missing\.urdf: no such URDF file$"):
+        load_robot(tmp_path / "missing.urdf")
+
+
+def test_no_floating_root(tmp_path: Path) -> None:
+    urdf = write(tmp_path, biped_urdf(world="fixed"))
+    with pytest.raises(RobotError) as error:
+        load_robot(urdf)
+    assert str(error.value) == (
+        f"{urdf}: no floating root: the root link 'world' holds 'torso' by the fixed joint "
+        "'world_joint'; qwalk gives the trunk a free joint itself, so delete the link 'world' "
+        "and its joint"
+    )
+
+
+def test_a_floating_joint_to_the_world_is_the_free_base(tmp_path: Path) -> None:
+    robot = load_robot(write(tmp_path, biped_urdf(world="floating")))
+    assert robot.trunk_body == "torso"
+
+
+def test_one_leg_only(tmp_path: Path) -> None:
+    urdf = write(tmp_path, biped_urdf(legs=("l",)))
+    with pytest.raises(RobotError) as error:
+        load_robot(urdf)
+    assert str(error.value) == (
+        f"{urdf}: no two legs: 1 leaf link(s) touch the ground at q = 0 at the end of >= 5 "
+        "joints from the trunk ('l_foot'); name the feet in robot.urdf.yaml "
+        "(soles: {left: LINK, right: LINK})"
+    )
+
+
+def test_a_link_with_two_parents_is_a_parallel_loop(tmp_path: Path) -> None:
+    rod = _joint("l_rod", "revolute", "l_thigh", "l_ankle", (0.0, 0.0, -0.24))
+    urdf = write(tmp_path, biped_urdf(extra=rod))
+    with pytest.raises(RobotError) as error:
+        load_robot(urdf)
+    assert str(error.value) == (
+        f"{urdf}: parallel loop: link 'l_ankle' is the child of 2 joints ('l_ankle_pitch', "
+        "'l_rod'); qwalk walks non-parallel robots only (the URDF must be a tree)"
+    )
+
+
+def test_a_mimic_leg_joint_is_a_parallel_loop(tmp_path: Path) -> None:
+    text = biped_urdf().replace(
+        '<parent link="l_shank"/><child link="l_ankle"/><origin xyz="0 0 -0.12"/>'
+        '<axis xyz="0 1 0"/><limit lower="-1.5" upper="1.5" effort="6.0" velocity="6.0"/>',
+        '<parent link="l_shank"/><child link="l_ankle"/><origin xyz="0 0 -0.12"/>'
+        '<axis xyz="0 1 0"/><limit lower="-1.5" upper="1.5" effort="6.0" velocity="6.0"/>'
+        '<mimic joint="l_knee" multiplier="-0.5"/>',
+    )
+    urdf = write(tmp_path, text)
+    with pytest.raises(RobotError) as error:
+        load_robot(urdf)
+    assert str(error.value) == (
+        f"{urdf}: parallel loop: the left leg joint 'l_ankle_pitch' mimics 'l_knee' "
+        "(a closed-chain leg); qwalk walks non-parallel robots only"
+    )
+
+
+def test_zero_masses(tmp_path: Path) -> None:
+    urdf = write(tmp_path, biped_urdf(massless=("thigh",)))
+    with pytest.raises(RobotError) as error:
+        load_robot(urdf)
+    assert str(error.value) == (
+        f"{urdf}: zero masses: links ['l_thigh', 'r_thigh'] have no mass (give each, or a link "
+        "fixed to it, an <inertial> with a mass > 0)"
+    )
+
+
+@pytest.mark.parametrize(
+    ("text", "problem"),
+    [
+        ("hello", "Start tag expected, '<' not found, line 1, column 1 (robot.urdf, line 1)"),
+        (
+            "<robot name='x'><link name='a'></robot>",
+            "Opening and ending tag mismatch: link line 1 and robot, line 1, column 40 "
+            "(robot.urdf, line 1)",
+        ),
+        ("<robot><link/></robot>", "an element lacks the attribute 'name'"),
+    ],
+)
+def test_not_a_urdf(tmp_path: Path, text: str, problem: str) -> None:
+    urdf = write(tmp_path, text)
+    with pytest.raises(RobotError) as error:
+        load_robot(urdf)
+    assert str(error.value) == f"{urdf}: not a readable URDF: {problem}"
+
+
+# --- derived search ranges --------------------------------------------------------------------
+
+KNOWN_DIFFERENCES: dict[str, dict[str, str]] = {
+    "wolfgang": {},
+    "op3": {},
+    "bez": {"foot_distance": "the reference's 0.07 m puts the 0.074 m wide feet into each other"},
+    "chape": {
+        "foot_rise": "the knee limit stops the lift at 0.06 m (reference 0.15 m)",
+        "trunk_z_movement": "half of a 6 cm trunk range is 0.0297 m, the reference 0.03 m",
+    },
+    "darwin_op2": {"foot_rise": "the leg lifts the foot 0.149 m, not 0.15 m"},
+    "nao": {
+        "trunk_height": "the legs are straight at 0.332 m (reference up to 0.34 m)",
+        "foot_distance": "the reference's 0.08 m puts the 0.09 m wide feet into each other",
+        "foot_rise": "the knee and ankle limits stop the lift at 0.066 m (reference 0.10 m)",
+        "trunk_y_offset": "beyond half the 0.09 m foot width the centre of mass leaves the sole",
+    },
+    "nugus": {"foot_rise": "the lowest derived rise is a tenth of the 0.51 m leg, 0.051 m"},
+}
+"""Built-in robot -> range -> why the derived range does not cover the reference's."""
+
+
+@pytest.mark.parametrize("name", list_robots())
+def test_derived_ranges_cover_the_reference_ranges(name: str) -> None:
+    robot = load_robot(name)
+    derived = derive_search_space(robot)
+    assert set(derived) == set(ROBOT_SEARCH_KEYS)
+    uncovered = {
+        key
+        for key in ROBOT_SEARCH_KEYS
+        if not (derived[key][0] <= robot.search_space[key][0] + 1e-9
+                and derived[key][1] >= robot.search_space[key][1] - 1e-9)
+    }  # fmt: skip
+    if name in ("wolfgang", "op3"):
+        assert uncovered == set()
+    else:
+        assert uncovered <= set(KNOWN_DIFFERENCES.get(name, {}))
+    for lo, hi in derived.values():
+        assert lo <= hi and math.isfinite(lo) and math.isfinite(hi)
+
+
+# --- optimize ---------------------------------------------------------------------------------
+
+
+def test_optimize_a_urdf_robot_end_to_end(tmp_path: Path) -> None:
+    urdf = write(tmp_path, biped_urdf())
+    storage = f"sqlite:///{tmp_path}/s.db"
+    assert main(["optimize", "--robot", str(urdf), "--trials", "2", "--storage", storage]) == 0
+    study = optuna.load_study(study_name="robot-recipe", storage=storage)
+    assert len(study.trials) == 2
+    assert all(t.state == optuna.trial.TrialState.COMPLETE for t in study.trials)
