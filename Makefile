@@ -15,15 +15,15 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 test: $(STAMP)
-	$(BIN)/ruff check src tests
+	$(BIN)/ruff check src tests examples
 	$(BIN)/pytest -q
 
 guard: $(STAMP)
 	$(BIN)/qwalk guard
 
 lint: $(STAMP)
-	$(BIN)/ruff check src tests
-	$(BIN)/ruff format --check src tests
+	$(BIN)/ruff check src tests examples
+	$(BIN)/ruff format --check src tests examples
 
 # The main job on the embedded default (Wolfgang, SQLite in studies/): a short study seeded with
 # the hand-tuned walk, its best trial exported, and that parameter set run through the protocol.

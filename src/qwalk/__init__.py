@@ -18,21 +18,20 @@ if sys.platform.startswith("linux") and "DISPLAY" not in os.environ:
 
 from qwalk.envs import register_envs as _register_envs
 from qwalk.errors import ParameterError, QwalkError, RobotError
-from qwalk.gait.engine import WalkEngine, WalkOutput, WalkState
-from qwalk.gait.params import WalkParams
+from qwalk.gait import WalkEngine, WalkOutput, WalkParams, WalkState
 
 _register_envs()
 
 _LAZY = {
-    "WalkController": "qwalk.control.controller",
-    "EvaluationResult": "qwalk.evaluation.protocol",
-    "evaluate": "qwalk.evaluation.protocol",
-    "Robot": "qwalk.robots.robot",
-    "derive_search_space": "qwalk.robots.derive",
-    "list_robots": "qwalk.robots.robot",
-    "load_robot": "qwalk.robots.robot",
-    "WalkReport": "qwalk.evaluation.walk",
-    "run_walk": "qwalk.evaluation.walk",
+    "WalkController": "qwalk.control",
+    "EvaluationResult": "qwalk.evaluation",
+    "evaluate": "qwalk.evaluation",
+    "Robot": "qwalk.robots",
+    "derive_search_space": "qwalk.robots",
+    "list_robots": "qwalk.robots",
+    "load_robot": "qwalk.robots",
+    "WalkReport": "qwalk.evaluation",
+    "run_walk": "qwalk.evaluation",
 }
 
 

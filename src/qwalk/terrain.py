@@ -3,7 +3,8 @@
 Every robot walks on the same floor, so that the figures of different robots compare. The HLVS
 Webots world uses artificial grass with Coulomb friction 0.5 and a soft contact (ODE ``softCFM``
 0.03): the feet sink slightly into the grass. :data:`GRASS` mimics it in MuJoCo terms; all its
-numbers live here.
+numbers live here. :func:`add_to_spec` lays the flat floor; :func:`add_heightfield` puts a height
+field with the same contact settings in its place (the rough-ground benchmark).
 
 The soft contact: MuJoCo makes each contact a soft constraint with a time constant ``solref[0]``
 [s], a damping ratio ``solref[1]`` and an impedance ``d`` that grows with the penetration from
@@ -26,12 +27,14 @@ wolfgang   6.12 kg  3.8 mm
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import mujoco
+import numpy as np
 
 from qwalk.errors import ParameterError
 
-__all__ = ["GRASS", "Terrain", "add_to_spec"]
+__all__ = ["GRASS", "MIN_FIELD_HEIGHT", "Terrain", "add_heightfield", "add_to_spec"]
 
 _INTEGRATORS = {
     "euler": mujoco.mjtIntegrator.mjINT_EULER,
@@ -44,6 +47,8 @@ _CONES = {
     "elliptic": mujoco.mjtCone.mjCONE_ELLIPTIC,
 }
 _CONDIMS = (1, 3, 4, 6)
+MIN_FIELD_HEIGHT = 1e-6
+"""Smallest height of a height field [m]: MuJoCo needs a positive size, so 0 becomes this."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -143,21 +148,13 @@ def add_to_spec(spec: mujoco.MjSpec, terrain: Terrain = GRASS) -> mujoco.MjSpec:
     Returns:
         The same ``spec``, for chaining.
     """
-    material = f"{terrain.name}_material"
-    spec.add_material(name=material, rgba=list(terrain.rgba), reflectance=0.0)
+    spec.add_material(name=_material(terrain), rgba=list(terrain.rgba), reflectance=0.0)
     spec.worldbody.add_geom(
         name="floor",
         type=mujoco.mjtGeom.mjGEOM_PLANE,
         size=[0.0, 0.0, 0.05],
-        contype=1,
-        conaffinity=3,
-        condim=terrain.condim,
-        priority=terrain.priority,
-        friction=list(terrain.friction),
-        solref=list(terrain.solref),
-        solimp=list(terrain.solimp),
-        material=material,
         group=0,
+        **_contact(terrain),
     )
     spec.worldbody.add_light(
         name=f"{terrain.name}_light",
@@ -174,3 +171,73 @@ def add_to_spec(spec: mujoco.MjSpec, terrain: Terrain = GRASS) -> mujoco.MjSpec:
     option.iterations = terrain.iterations
     option.ls_iterations = terrain.ls_iterations
     return spec
+
+
+def add_heightfield(
+    spec: mujoco.MjSpec,
+    heights: np.ndarray,
+    *,
+    extent: tuple[tuple[float, float], tuple[float, float]],
+    height: float,
+    base: float,
+    terrain: Terrain = GRASS,
+    name: str = "grass_field",
+) -> mujoco.MjSpec:
+    """Add a height field with the floor's contact settings to a spec that has the floor (in place).
+
+    The flat floor of :func:`add_to_spec` stays visible but no longer collides: the field
+    replaces it as the ground.
+
+    Args:
+        spec: A spec that went through :func:`add_to_spec` with ``terrain``; modified in place.
+        heights: (nrow, ncol) heights in [0, 1]; rows run along y, columns along x (MuJoCo's
+            layout).
+        extent: ((x0, x1), (y0, y1)) world ranges the field covers [m].
+        height: Height of a 1 in ``heights`` [m] (change it later through
+            ``model.hfield_size[i, 2]``); at least :data:`MIN_FIELD_HEIGHT`.
+        base: Thickness of the field below z = 0 [m].
+        terrain: The terrain whose contact parameters the field takes.
+        name: Name of the height-field asset and of its geom.
+
+    Returns:
+        The same ``spec``, for chaining.
+    """
+    floor = spec.geom("floor")
+    floor.contype = 0
+    floor.conaffinity = 0
+    (x0, x1), (y0, y1) = extent
+    nrow, ncol = heights.shape
+    spec.add_hfield(
+        name=name,
+        size=[0.5 * (x1 - x0), 0.5 * (y1 - y0), max(height, MIN_FIELD_HEIGHT), base],
+        nrow=nrow,
+        ncol=ncol,
+        userdata=np.asarray(heights, dtype=float).ravel().tolist(),
+    )
+    spec.worldbody.add_geom(
+        name=name,
+        type=mujoco.mjtGeom.mjGEOM_HFIELD,
+        hfieldname=name,
+        pos=[0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.0],
+        **_contact(terrain),
+    )
+    return spec
+
+
+def _material(terrain: Terrain) -> str:
+    return f"{terrain.name}_material"
+
+
+def _contact(terrain: Terrain) -> dict[str, Any]:
+    """The ground's geom settings, one definition for the floor and a height field: the contact
+    parameters of ``terrain``, the collision bits of :func:`add_to_spec` and the material."""
+    return {
+        "contype": 1,
+        "conaffinity": 3,
+        "condim": terrain.condim,
+        "priority": terrain.priority,
+        "friction": list(terrain.friction),
+        "solref": list(terrain.solref),
+        "solimp": list(terrain.solimp),
+        "material": _material(terrain),
+    }

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from qwalk.cli.main import main
-from qwalk.robots.robot import list_robots
+from qwalk.robots import list_robots
 
 
 def _one_line_error(capsys: pytest.CaptureFixture[str], argv: list[str]) -> str:
@@ -102,6 +102,7 @@ def test_walk_reports_distance_and_speed(capsys: pytest.CaptureFixture[str]) -> 
     assert report["displacement"][0] > 0.4
 
 
+@pytest.mark.slow
 def test_evaluate_prints_the_table_with_the_paper_value(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["evaluate", "--protocol", "fast"]) == 0
     out = capsys.readouterr().out

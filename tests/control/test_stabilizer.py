@@ -1,5 +1,5 @@
-"""The stabilizer: fused angles, PID, config files, and in MuJoCo phase reset, stability stop and
-push recovery (real simulation, no mocks)."""
+"""The stabilizer in MuJoCo: its parts on and off, phase reset, stability stop, footstep adaptation,
+feed-forward and push recovery (real simulation, no mocks)."""
 
 from __future__ import annotations
 
@@ -9,21 +9,17 @@ import mujoco
 import numpy as np
 import pytest
 
-from qwalk.control.controller import WalkController
-from qwalk.control.stabilizer import (
-    PID,
+from qwalk.control import (
     FusedAngles,
-    PIDGains,
     Stabilizer,
     StabilizerConfig,
+    WalkController,
     fused_from_matrix,
-    fused_from_quat,
     quat_from_fused,
-    stabilizer_config,
 )
-from qwalk.envs.quintic_walk import QuinticWalkEnv
-from qwalk.errors import ParameterError, QwalkError
-from qwalk.evaluation.push import (
+from qwalk.envs import QuinticWalkEnv
+from qwalk.errors import QwalkError
+from qwalk.evaluation import (
     FIELD_EXTENT,
     FIELD_RESOLUTION,
     FLAT_START,
@@ -33,128 +29,14 @@ from qwalk.evaluation.push import (
     rough_ground_benchmark,
     tune_pid,
 )
-from qwalk.gait.engine import WalkEngine, WalkState
-from qwalk.robots.robot import load_robot
+from qwalk.gait import WalkEngine, WalkState
+from qwalk.robots import load_robot
 from qwalk.terrain import GRASS, add_to_spec
 
 PATCH_HEIGHT = 0.02
 """[m] Height of the floor patch raised under the right foot while it swings."""
-
-
-def _quat(axis: tuple[float, float, float], angle: float) -> np.ndarray:
-    """(w, x, y, z) of a rotation by ``angle`` about the unit ``axis``."""
-    s = math.sin(0.5 * angle)
-    return np.array((math.cos(0.5 * angle), axis[0] * s, axis[1] * s, axis[2] * s))
-
-
-def _mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Quaternion product a ⊗ b, (w, x, y, z)."""
-    w1, x1, y1, z1 = a
-    w2, x2, y2, z2 = b
-    return np.array(
-        (
-            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
-        )
-    )
-
-
-# --- fused angles ------------------------------------------------------------------------------
-
-X, Y, Z = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)
-
-
-@pytest.mark.parametrize(
-    ("quat", "expected"),
-    [
-        ((1.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1)),
-        # A pure pitch / roll / yaw is its own fused angle.
-        (_quat(Y, 0.3), (0.0, 0.3, 0.0, 1)),
-        (_quat(X, -0.2), (0.0, 0.0, -0.2, 1)),
-        (_quat(Z, 1.0), (1.0, 0.0, 0.0, 1)),
-        # Yaw then pitch: Rz(0.5)·Ry(0.3) has fused yaw 0.5 and fused pitch 0.3.
-        (_mul(_quat(Z, 0.5), _quat(Y, 0.3)), (0.5, 0.3, 0.0, 1)),
-        # Ry(0.4)·Rx(0.3): fused pitch = asin(-R20) = 0.4, fused roll = asin(R21)
-        # = asin(cos 0.4 · sin 0.3) = asin(0.92106 · 0.29552) = asin(0.27219) = 0.27567;
-        # q = (c·c, c·s, s·c, -s·s) with halves 0.2, 0.15, so fused yaw = 2·atan2(z, w)
-        # = -2·atan(tan 0.2 · tan 0.15) = -2·atan(0.20271 · 0.15114) = -0.06125 (not 0).
-        (_mul(_quat(Y, 0.4), _quat(X, 0.3)), (-0.06125, 0.4, 0.27567, 1)),
-        # Upside down (π about x): no tilt direction left, the lower hemisphere.
-        (_quat(X, math.pi), (0.0, 0.0, 0.0, -1)),
-        # Tilted by 2.0 rad about y: fused pitch asin(sin 2.0) = π - 2.0, lower hemisphere.
-        (_quat(Y, 2.0), (0.0, math.pi - 2.0, 0.0, -1)),
-    ],
-)
-def test_fused_angles_match_hand_computed_values(quat, expected) -> None:
-    angles = fused_from_quat(quat)
-    assert angles[:3] == pytest.approx(expected[:3], abs=1e-5)
-    assert angles.hemi == expected[3]
-
-
-def test_fused_angles_round_trip_and_agree_with_the_matrix() -> None:
-    rng = np.random.default_rng(0)
-    for quat in rng.normal(size=(50, 4)):
-        quat /= np.linalg.norm(quat)
-        angles = fused_from_quat(quat)
-        back = quat_from_fused(angles)
-        assert min(np.abs(back - quat).max(), np.abs(back + quat).max()) < 1e-9
-        rotation = np.empty(9)
-        mujoco.mju_quat2Mat(rotation, quat)
-        assert fused_from_matrix(rotation.reshape(3, 3)) == pytest.approx(angles, abs=1e-9)
-
-
-def test_fused_angles_of_a_zero_quaternion_is_an_error() -> None:
-    with pytest.raises(ParameterError, match="zero quaternion"):
-        fused_from_quat((0.0, 0.0, 0.0, 0.0))
-
-
-def test_quat_from_fused_projects_impossible_tilts() -> None:
-    quat = quat_from_fused(FusedAngles(0.0, 1.2, 1.2, 1))
-    assert np.linalg.norm(quat) == pytest.approx(1.0)
-    assert fused_from_quat(quat).pitch == pytest.approx(fused_from_quat(quat).roll)
-
-
-# --- PID ---------------------------------------------------------------------------------------
-
 DT = 0.008
-
-
-def _ticks_to_sign_change(pid: PID, wind_seconds: float) -> int:
-    """Wind ``pid`` up with error +1 for ``wind_seconds``, then count ticks of error -1 until the
-    output is negative."""
-    for _ in range(round(wind_seconds / DT)):
-        pid.update(1.0, DT)
-    ticks = 0
-    while pid.update(-1.0, DT) >= 0.0:
-        ticks += 1
-    return ticks
-
-
-def test_pid_anti_windup_unwinds_at_once() -> None:
-    gains = {"p": 0.0, "i": 1.0, "d": 0.0, "i_clamp": 0.5, "limit": math.inf}
-    with_antiwindup = PID(PIDGains(**gains, antiwindup=True))
-    without = PID(PIDGains(**gains, antiwindup=False))
-    # Integrating 1/s for 2 s: the clamped state unwinds in 0.5 s, the free one in 2 s.
-    assert _ticks_to_sign_change(with_antiwindup, 2.0) * DT == pytest.approx(0.5, abs=2 * DT)
-    assert _ticks_to_sign_change(without, 2.0) * DT == pytest.approx(2.0, abs=2 * DT)
-    assert abs(with_antiwindup.integral) <= 0.5
-
-
-def test_pid_anti_windup_stops_integrating_at_the_output_limit() -> None:
-    pid = PID(PIDGains(p=0.0, i=1.0, i_clamp=10.0, limit=0.2))
-    outputs = [pid.update(1.0, DT) for _ in range(500)]
-    assert max(outputs) == pytest.approx(0.2)
-    assert pid.integral == pytest.approx(0.2, abs=DT)
-
-
-def test_pid_terms_and_reset() -> None:
-    pid = PID(PIDGains(p=2.0, i=0.0, d=0.5, limit=math.inf))
-    assert pid.update(0.1, DT) == pytest.approx(0.2)  # no derivative on the first tick
-    assert pid.update(0.2, DT) == pytest.approx(0.4 + 0.5 * 0.1 / DT)
-    pid.reset()
-    assert pid.update(0.2, DT) == pytest.approx(0.4)
+"""[s] Control period of the engine-only tests."""
 
 
 def test_the_pid_is_reset_when_the_walk_starts() -> None:
@@ -176,82 +58,6 @@ def test_the_pid_is_reset_when_the_walk_starts() -> None:
     stabilizer.update(engine, walking, obs, DT)
     # Reset, then one tick of integration of the pitch error.
     assert abs(stabilizer.pitch_pid.integral) < 0.01 * DT * 100
-
-
-# --- config ------------------------------------------------------------------------------------
-
-
-def test_config_yaml_round_trip(tmp_path) -> None:
-    config = StabilizerConfig().replace({"pid.mode": "orientation", "pid.roll.p": 0.25})
-    path = config.to_yaml(tmp_path / "stabilizer.yaml")
-    assert StabilizerConfig.from_yaml(path) == config
-    (tmp_path / "empty.yaml").write_text("")
-    assert StabilizerConfig.from_yaml(tmp_path / "empty.yaml") == StabilizerConfig()
-
-
-def test_phase_rest_follows_the_reset_sources() -> None:
-    assert StabilizerConfig().phase_rest
-    assert not StabilizerConfig.off().phase_rest
-    only_imu = StabilizerConfig.off().replace({"phase_reset.imu.active": True})
-    assert only_imu.phase_rest
-
-
-@pytest.mark.parametrize(
-    ("text", "message"),
-    [
-        (
-            "phase_reset:\n  pressure:\n    treshold: 3\n",
-            "unknown stabilizer config key 'phase_reset.pressure.treshold' "
-            "(valid: active, threshold, min_phase)",
-        ),
-        ("pid:\n  mode: sideways\n", "'pid.mode': must be one of orientation, translation"),
-        ("pid:\n  pitch:\n    p: fast\n", "'pid.pitch.p': must be a number, got str 'fast'"),
-        (
-            "phase_reset:\n  imu:\n    min_phase: 1.5\n",
-            "'phase_reset.imu.min_phase': = 1.5 is outside [0, 1]",
-        ),
-        ("stability_stop:\n  active: 1\n", "'stability_stop.active': must be true or false"),
-        ("stability_stop: 3\n", "'stability_stop' must be a mapping, got int"),
-        ("[1, 2]\n", "must be a mapping, got a list"),
-        ("pid: {p: [\n", "is not valid YAML"),
-    ],
-)
-def test_config_yaml_errors_name_the_key(tmp_path, text: str, message: str) -> None:
-    path = tmp_path / "stabilizer.yaml"
-    path.write_text(text)
-    with pytest.raises(ParameterError, match="stabilizer") as error:
-        StabilizerConfig.from_yaml(path)
-    assert message in str(error.value)
-    assert str(path) in str(error.value)
-
-
-def test_config_file_not_found(tmp_path) -> None:
-    with pytest.raises(ParameterError, match=r"stabilizer config file not found: .*nope\.yaml"):
-        StabilizerConfig.from_yaml(tmp_path / "nope.yaml")
-
-
-def test_config_replace_names_unknown_keys() -> None:
-    with pytest.raises(ParameterError, match=r"unknown stabilizer config key 'pid\.pitch\.k'"):
-        StabilizerConfig().replace({"pid.pitch.k": 1.0})
-    with pytest.raises(ParameterError, match=r"'pid\.mode' is not a section"):
-        StabilizerConfig().replace({"pid.mode.x": 1.0})
-
-
-def test_cli_settings() -> None:
-    assert stabilizer_config() is None
-    config = stabilizer_config(sets=["pid.mode=orientation", "stability_stop.active=false"])
-    assert config.pid.mode == "orientation"
-    assert not config.stability_stop.active
-    with pytest.raises(ParameterError, match=r"must be KEY=VALUE, got 'pid\.mode'"):
-        stabilizer_config(sets=["pid.mode"])
-
-
-def test_direct_construction_names_the_field() -> None:
-    with pytest.raises(ParameterError, match="'i_clamp': = -1 is outside"):
-        PIDGains(i_clamp=-1.0)
-
-
-# --- in MuJoCo ---------------------------------------------------------------------------------
 
 
 @pytest.fixture(scope="module")
@@ -411,6 +217,7 @@ def test_footstep_replan_answers_a_push_in_the_step_under_way(wolfgang) -> None:
     assert early[0] > planned + 0.01
 
 
+@pytest.mark.slow
 def test_stabilization_survives_larger_sideways_pushes(wolfgang) -> None:
     result = push_benchmark(wolfgang, trials=2, directions=("side",), resolution=0.2)
     side = result["impulse"]["side"]
@@ -427,6 +234,7 @@ def test_grass_heightfield_is_seeded_and_starts_flat() -> None:
     assert np.all(first[:, :columns_at_start] == 0.0)
 
 
+@pytest.mark.slow
 def test_rough_ground_and_pid_tuning_run(wolfgang) -> None:
     rough = rough_ground_benchmark(wolfgang, trials=1, seconds=2.0, resolution=0.01)
     assert set(rough["bump_height"]) == {"off", "on"}
@@ -487,14 +295,6 @@ def test_the_flying_foot_is_levelled_against_forward_tips_at_once(tip, levelled)
     turned = stabilizer.flying_target(out)[:3, :3] @ out.support_to_flying[:3, :3].T
     # A turn about the support frame's y axis by -levelled (toe up for a forward tip).
     assert math.atan2(-turned[2, 0], turned[0, 0]) == pytest.approx(-levelled, abs=1e-9)
-
-
-def test_each_pid_has_its_own_output_limit() -> None:
-    config = StabilizerConfig()
-    assert (config.pid.pitch.limit, config.pid.roll.limit) == (0.034, 0.038)
-    pitch, roll = PID(config.pid.pitch), PID(config.pid.roll)
-    assert pitch.update(-1.0, DT) == pytest.approx(-0.034)
-    assert roll.update(1.0, DT) == pytest.approx(0.038)
 
 
 def test_feed_forward_leads_the_sagittal_joints_by_the_servo_lag(wolfgang) -> None:

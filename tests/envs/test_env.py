@@ -13,7 +13,7 @@ from gymnasium.utils.env_checker import check_env
 
 from qwalk.envs import ENV_ID, MAX_EPISODE_STEPS, QuinticWalkEnv, register_envs
 from qwalk.errors import QwalkError
-from qwalk.robots.robot import load_robot
+from qwalk.robots import load_robot
 
 register_envs()
 

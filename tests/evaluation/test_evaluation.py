@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from qwalk.evaluation.protocol import DIRECTIONS, ProtocolConfig, evaluate, scalarize
-from qwalk.robots.robot import load_robot
+from qwalk.evaluation import DIRECTIONS, ProtocolConfig, evaluate, scalarize
+from qwalk.robots import load_robot
 
 WOLFGANG = load_robot("wolfgang")
 MODELS = Path(__file__).resolve().parents[2] / "models"
@@ -44,6 +44,7 @@ def test_distance_factor_is_the_ramp_integral() -> None:
     assert config.ramp_seconds == pytest.approx(10.0)
 
 
+@pytest.mark.slow
 def test_same_parameters_and_seed_give_the_same_numbers() -> None:
     first = evaluate(WOLFGANG, WOLFGANG.default_params, protocol="fast", seed=3)
     second = evaluate(WOLFGANG, WOLFGANG.default_params, protocol="fast", seed=3)
@@ -94,6 +95,7 @@ def test_a_diverging_simulation_counts_as_a_fall_and_never_raises(tmp_path: Path
     assert any("diverged" in run.reason or "fell" in run.reason for run in result.runs)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(REFERENCE_SETS))
 def test_fast_search_finds_the_paper_speed_within_one_increment(name: str) -> None:
     params = WOLFGANG.default_params.replace(**REFERENCE_SETS[name])

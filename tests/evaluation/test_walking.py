@@ -8,10 +8,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from qwalk.control.controller import WalkController
-from qwalk.envs.quintic_walk import QuinticWalkEnv
-from qwalk.evaluation.walk import run_walk
-from qwalk.robots.robot import load_robot
+from qwalk.control import WalkController
+from qwalk.envs import QuinticWalkEnv
+from qwalk.evaluation import run_walk
+from qwalk.robots import load_robot
 
 ROBOTS = ("wolfgang", "op3")
 WALK_SECONDS = 10.0

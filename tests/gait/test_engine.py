@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from qwalk.errors import ParameterError
-from qwalk.gait.engine import ZERO_DT, WalkEngine, WalkOutput, WalkState
-from qwalk.gait.params import WalkParams
+from qwalk.gait import WalkEngine, WalkOutput, WalkParams, WalkState
+from qwalk.gait.engine import ZERO_DT
 
 DT = 0.008
 """Control period of the tests [s] (125 Hz, the Wolfgang rate)."""

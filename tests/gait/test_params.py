@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from qwalk.errors import ParameterError
-from qwalk.gait.params import WalkParams
+from qwalk.gait import WalkParams
 
 NAMES = [f.name for f in dataclasses.fields(WalkParams)]
 

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from qwalk.gait.splines import MIN_INTERVAL, PoseSpline, QuinticSpline
+from qwalk.gait import PoseSpline, QuinticSpline
+from qwalk.gait.splines import MIN_INTERVAL
 
 KNOTS = [(0.0, 0.1, 0.5, -2.0), (0.3, 0.4, -1.0, 3.0), (0.7, -0.2, 0.0, 0.0), (1.2, 0.5, 2.0, 1.0)]
 INTERIOR = [k[0] for k in KNOTS[1:-1]]

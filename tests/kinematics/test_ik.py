@@ -1,9 +1,8 @@
 """LegIK on the real robots, checked with forward kinematics of the full robot model.
 
-The reference forward kinematics here is independent of `qwalk.kinematics.ik`: it runs
-`mj_kinematics` on
-the robot's full model (free-floating trunk, arms at `arm_pose`) and expresses the sole sites in
-the trunk frame.
+The reference forward kinematics here is independent of `qwalk.kinematics`: it runs
+`mj_kinematics` on the robot's full model (free-floating trunk, arms at `arm_pose`) and
+expresses the sole sites in the trunk frame.
 """
 
 from __future__ import annotations
@@ -16,9 +15,9 @@ import pytest
 
 from _robots import ROBOTS
 from qwalk.errors import ParameterError, RobotError
-from qwalk.gait.engine import WalkEngine
-from qwalk.kinematics.ik import IKResult, JointCoupling, LegIK
-from qwalk.robots.robot import Robot, load_robot
+from qwalk.gait import WalkEngine
+from qwalk.kinematics import IKResult, JointCoupling, LegIK
+from qwalk.robots import Robot, load_robot
 
 POSITION_TOL = 1e-3  # [m] the accuracy the walk needs
 ROTATION_TOL = 1e-2  # [rad]

@@ -9,18 +9,20 @@ import pytest
 import yaml
 
 from qwalk.cli.main import main
-from qwalk.evaluation.protocol import DIRECTIONS, scalarize
-from qwalk.gait.params import WalkParams
-from qwalk.optimize.baseline import (
+from qwalk.evaluation import DIRECTIONS, scalarize
+from qwalk.gait import WalkParams
+from qwalk.optimize import (
     Summary,
-    _candidates,
     committed_baselines,
     guard,
+    trial_scalarized,
     velocity_table,
     write_baseline,
 )
-from qwalk.optimize.study import trial_scalarized
-from qwalk.robots.robot import load_robot
+from qwalk.optimize.baseline import _candidates
+from qwalk.robots import load_robot
+
+pytestmark = pytest.mark.slow
 
 
 @pytest.fixture(scope="module")
@@ -70,7 +72,7 @@ def test_velocity_table_shows_ours_beside_the_paper(baseline: Path) -> None:
 
 
 def test_sampler_comparison_resumes_and_tabulates(tmp_path: Path) -> None:
-    from qwalk.optimize.baseline import compare_samplers
+    from qwalk.optimize import compare_samplers
 
     runs = (("cmaes", 2), ("random", 3))
     table = compare_samplers("wolfgang", tmp_path, runs=runs, jobs=1)

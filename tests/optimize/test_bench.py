@@ -5,8 +5,9 @@ from __future__ import annotations
 
 import pytest
 
-from qwalk.optimize.baseline import STUDIES, Summary
-from qwalk.optimize.bench import bench_recipe, bench_trial
+from qwalk.optimize import STUDIES, Summary, bench_recipe, bench_trial
+
+pytestmark = pytest.mark.slow
 
 
 def test_the_trial_section_splits_a_tick_into_engine_ik_and_the_rest() -> None:

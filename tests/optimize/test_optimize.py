@@ -17,8 +17,8 @@ from optuna.trial import TrialState
 
 from qwalk.cli.export import bitbots_layout
 from qwalk.cli.main import main
-from qwalk.gait.params import WalkParams
-from qwalk.optimize.study import (
+from qwalk.gait import WalkParams
+from qwalk.optimize import (
     MOTPE_STARTUP_TRIALS,
     SAMPLERS,
     StudyConfig,
@@ -28,7 +28,9 @@ from qwalk.optimize.study import (
     open_storage,
     trial_scalarized,
 )
-from qwalk.robots.robot import load_robot
+from qwalk.robots import load_robot
+
+pytestmark = pytest.mark.slow
 
 KILL_TIMEOUT = 120.0
 """Seconds to wait for a worker to be inside a trial."""

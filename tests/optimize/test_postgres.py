@@ -19,8 +19,10 @@ import pytest
 from optuna.trial import TrialState
 
 from _postgres import postgres_server
-from qwalk.optimize.study import open_storage
-from qwalk.robots.robot import load_robot
+from qwalk.optimize import open_storage
+from qwalk.robots import load_robot
+
+pytestmark = pytest.mark.slow
 
 COMMAND_TIMEOUT = 300.0
 """Seconds a worker command may take for its few trials on two shared cores."""

@@ -8,8 +8,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from qwalk.evaluation.walk import run_walk
-from qwalk.robots.robot import PRESSURE_CORNERS, SIDES, load_robot
+from qwalk.evaluation import run_walk
+from qwalk.geometry import SIDES
+from qwalk.robots import PRESSURE_CORNERS, load_robot
 
 # name -> (mass [kg], thigh [m], shank [m]): the figures of /work/shared/robots (README table and
 # leg_facts.json of each robot).

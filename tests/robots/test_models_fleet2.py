@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from qwalk.robots.robot import load_robot
+from qwalk.robots import load_robot
 
 # name -> (mass [kg], thigh [m], shank [m]) of the source figures (models/<name>/README.md).
 # NUgus: the PROTO's hip-pitch -> knee -> ankle-pitch distances (0.2002 / 0.2002 m, the NUbots
@@ -133,7 +133,7 @@ def test_nao_hip_yaw_pitch_is_one_coupled_joint() -> None:
 
 @pytest.mark.parametrize("name", ["nugus", "rfc2016"])
 def test_walks_forward_ten_seconds_with_defaults(name: str) -> None:
-    from qwalk.evaluation.walk import run_walk
+    from qwalk.evaluation import run_walk
 
     report = run_walk(name, None, (0.1, 0.0, 0.0), 10.0)
     assert not report.fell

@@ -1,5 +1,5 @@
-"""Tests of qwalk.robots.robot and qwalk.terrain: registry, loading, build steps, standing on
-grass."""
+"""Tests of qwalk.robots.robot, .build and .registry, and qwalk.terrain: registry, loading, build
+steps, standing on grass."""
 
 from __future__ import annotations
 
@@ -12,11 +12,11 @@ import numpy as np
 import pytest
 
 from qwalk.errors import ParameterError, RobotError
-from qwalk.gait.params import WalkParams
-from qwalk.robots.robot import (
+from qwalk.gait import WalkParams
+from qwalk.geometry import SIDES
+from qwalk.robots import (
     COMMON_SEARCH_SPACE,
     ROBOT_SEARCH_KEYS,
-    SIDES,
     Robot,
     list_robots,
     load_robot,

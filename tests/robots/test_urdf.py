@@ -17,24 +17,23 @@ import pytest
 import trimesh
 
 from qwalk.cli.main import main
-from qwalk.control.controller import WalkController
-from qwalk.envs.quintic_walk import QuinticWalkEnv
+from qwalk.control import WalkController
+from qwalk.envs import QuinticWalkEnv
 from qwalk.errors import RobotError
-from qwalk.evaluation.walk import run_walk
-from qwalk.robots.derive import (
+from qwalk.evaluation import run_walk
+from qwalk.robots import (
+    ARMATURE_PER_TORQUE,
+    COMMON_SEARCH_SPACE,
     DEFAULT_FOOT_RISE_RATIO,
     DEFAULT_HEIGHT_RATIO,
-    derive_search_space,
-    stance_height_limit,
-)
-from qwalk.robots.robot import (
-    COMMON_SEARCH_SPACE,
     ROBOT_SEARCH_KEYS,
+    SERVO_SATURATION_ERROR,
     Robot,
+    derive_search_space,
     list_robots,
     load_robot,
+    stance_height_limit,
 )
-from qwalk.robots.urdf import ARMATURE_PER_TORQUE, SERVO_SATURATION_ERROR
 
 STAND_SECONDS = 5.0
 WALK_SECONDS = 10.0
@@ -463,6 +462,7 @@ def test_derived_ranges_cover_the_reference_ranges(name: str) -> None:
 # --- optimize ---------------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_optimize_a_urdf_robot_end_to_end(tmp_path: Path) -> None:
     urdf = write(tmp_path, biped_urdf())
     storage = f"sqlite:///{tmp_path}/s.db"

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import yaml
 
-from qwalk.gait.params import WalkParams
+from qwalk.gait import WalkParams
 
 NODE_PARAMETERS = (
     "max_step_x",

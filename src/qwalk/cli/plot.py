@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -9,8 +10,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from qwalk.errors import QwalkError
-from qwalk.gait.engine import WalkEngine, WalkState
-from qwalk.gait.params import WalkParams
+from qwalk.gait import WalkEngine, WalkParams, WalkState
 
 __all__ = ["plot_trajectories"]
 
@@ -48,6 +48,43 @@ def plot_trajectories(
         raise QwalkError(f"seconds and dt must be positive, got seconds={seconds}, dt={dt}")
     if not out_path.parent.is_dir():
         raise QwalkError(f"cannot write {out_path}: directory {out_path.parent} does not exist")
+    trace = _record(params, cmd, seconds, dt)
+    figure = Figure(figsize=(15, 14), layout="constrained")
+    FigureCanvasAgg(figure)
+    grid = figure.subplots(5, 3, sharex=True)
+    vx, vy, wz = cmd
+    figure.suptitle(
+        f"qwalk engine, cmd = ({vx:g} m/s, {vy:g} m/s, {wz:g} rad/s), freq {params.freq:g} Hz; "
+        "poses in the support-sole frame"
+    )
+    _draw_poses(grid, trace)
+    _draw_timing(grid[4], trace)
+    figure.savefig(out_path, dpi=90)
+    return out_path
+
+
+@dataclass(frozen=True, kw_only=True)
+class _Trace:
+    """The engine's outputs, one row per tick."""
+
+    time: np.ndarray
+    """(ticks,) end time of each tick [s]."""
+    trunk: np.ndarray
+    """(ticks, 6) trunk x, y, z [m], roll, pitch, yaw [rad] in the support-sole frame."""
+    flying: np.ndarray
+    """(ticks, 6) the flying sole's, likewise."""
+    phase: np.ndarray
+    state: np.ndarray
+    left: np.ndarray
+    """(ticks,) bool: the left foot supports."""
+    double: np.ndarray
+    """(ticks,) bool: double support."""
+
+
+def _record(
+    params: WalkParams, cmd: tuple[float, float, float], seconds: float, dt: float
+) -> _Trace:
+    """Run the engine from IDLE for ``seconds`` with ``cmd`` held."""
     engine = WalkEngine(params)
     ticks = max(1, round(seconds / dt))
     time = np.arange(1, ticks + 1) * dt
@@ -65,35 +102,43 @@ def plot_trajectories(
         state[i] = out.state
         left[i] = out.left_support
         double[i] = out.double_support
-
-    figure = Figure(figsize=(15, 14), layout="constrained")
-    FigureCanvasAgg(figure)
-    grid = figure.subplots(5, 3, sharex=True)
-    vx, vy, wz = cmd
-    figure.suptitle(
-        f"qwalk engine, cmd = ({vx:g} m/s, {vy:g} m/s, {wz:g} rad/s), freq {params.freq:g} Hz; "
-        "poses in the support-sole frame"
+    return _Trace(
+        time=time, trunk=trunk, flying=flying, phase=phase, state=state, left=left, double=double
     )
-    for block, (name, values) in enumerate((("trunk", trunk), ("flying foot", flying))):
+
+
+def _draw_poses(grid: np.ndarray, trace: _Trace) -> None:
+    """Rows 1–4: trunk and flying sole, one axis each, grey bands in double support."""
+    time = trace.time
+    for block, (name, values) in enumerate((("trunk", trace.trunk), ("flying foot", trace.flying))):
         for axis in range(6):
             ax = grid[2 * block + axis // 3, axis % 3]
             ax.plot(time, values[:, axis], lw=1.2)
             ax.set_title(f"{name} {_AXES[axis]}", fontsize=10)
             ax.fill_between(
-                time, 0, 1, where=double, transform=ax.get_xaxis_transform(), color="0.85", lw=0
+                time,
+                0,
+                1,
+                where=trace.double,
+                transform=ax.get_xaxis_transform(),
+                color="0.85",
+                lw=0,
             )
-    ax_phase, ax_state, ax_support = grid[4]
-    ax_phase.plot(time, phase, lw=1.2)
+
+
+def _draw_timing(row: np.ndarray, trace: _Trace) -> None:
+    """Row 5: phase, state and support over time."""
+    time = trace.time
+    ax_phase, ax_state, ax_support = row
+    ax_phase.plot(time, trace.phase, lw=1.2)
     ax_phase.set_title("phase [-]", fontsize=10)
-    ax_state.step(time, state, where="post", lw=1.2)
+    ax_state.step(time, trace.state, where="post", lw=1.2)
     ax_state.set_yticks([s.value for s in WalkState], [s.name for s in WalkState], fontsize=7)
     ax_state.set_title("state", fontsize=10)
-    ax_support.step(time, np.where(left, 1.0, -1.0), where="post", lw=1.2, label="support")
-    ax_support.step(time, double.astype(float) * 0.5, where="post", lw=1.2, label="double")
+    ax_support.step(time, np.where(trace.left, 1.0, -1.0), where="post", lw=1.2, label="support")
+    ax_support.step(time, trace.double.astype(float) * 0.5, where="post", lw=1.2, label="double")
     ax_support.set_yticks([-1.0, 0.0, 0.5, 1.0], ["right", "single", "double", "left"])
     ax_support.set_title("support foot / double support", fontsize=10)
     ax_support.legend(fontsize=8, loc="lower right")
-    for ax in grid[4]:
+    for ax in row:
         ax.set_xlabel("time [s]")
-    figure.savefig(out_path, dpi=90)
-    return out_path

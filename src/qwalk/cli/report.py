@@ -9,11 +9,10 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
-from qwalk.evaluation.protocol import DIRECTIONS, EvaluationResult
-from qwalk.optimize.paper import TABLE2
-from qwalk.optimize.study import Progress as StudyProgress
-from qwalk.optimize.study import StudyConfig
-from qwalk.robots.robot import Robot
+from qwalk.evaluation import DIRECTIONS, EvaluationResult
+from qwalk.optimize import TABLE2, StudyConfig
+from qwalk.optimize import Progress as StudyProgress
+from qwalk.robots import Robot
 
 UNITS = {"forward": "m/s", "backward": "m/s", "sideward": "m/s", "turn": "rad/s"}
 

@@ -8,16 +8,17 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from qwalk.control.stabilizer import Stabilizer, StabilizerConfig
+from qwalk.control.config import StabilizerConfig
+from qwalk.control.stabilizer import Stabilizer
 from qwalk.errors import ParameterError
-from qwalk.gait.engine import WalkEngine, WalkOutput
-from qwalk.kinematics.ik import IKMethod, IKResult, LegIK
+from qwalk.gait import WalkEngine, WalkOutput
+from qwalk.kinematics import IKMethod, IKResult, LegIK
 
 if TYPE_CHECKING:
     from collections.abc import Mapping
 
-    from qwalk.gait.params import WalkParams
-    from qwalk.robots.robot import Robot
+    from qwalk.gait import WalkParams
+    from qwalk.robots import Robot
 
 __all__ = ["WalkController"]
 
@@ -36,8 +37,8 @@ class WalkController:
     (``WalkOutput.trunk_to_soles()``) and returns one position target per actuator, in
     ``robot.actuator_joints`` order: the IK solution for the leg joints, ``robot.arm_pose`` for the
     others. Without a stabilizer the walk is open loop: only the command is read from the
-    observation. With ``stabilizer`` (a :class:`~qwalk.control.stabilizer.StabilizerConfig`), a
-    :class:`~qwalk.control.stabilizer.Stabilizer` corrects the engine's trunk pose from the IMU and
+    observation. With ``stabilizer`` (a :class:`~qwalk.control.StabilizerConfig`), a
+    :class:`~qwalk.control.Stabilizer` corrects the engine's trunk pose from the IMU and
     drives
     phase reset, phase rest and the stability stop between the engine and the IK, and sends the
     sagittal leg targets ahead by the servos' lag (its feed-forward) after it.
@@ -68,7 +69,7 @@ class WalkController:
             A zero command without ``stop`` steps in place.
         last_output: The engine's :class:`~qwalk.gait.engine.WalkOutput` of the last tick (or None),
             before the stabilizer's correction.
-        stabilizer: The :class:`~qwalk.control.stabilizer.Stabilizer`, or None.
+        stabilizer: The :class:`~qwalk.control.Stabilizer`, or None.
         last_ik: The :class:`~qwalk.kinematics.ik.IKResult` of the last tick (or None).
         engine_us: Wall time of the engine (and the stabilizer) in the last tick [µs] (the
             mean per tick of the last :meth:`plan`).

@@ -1,6 +1,7 @@
-"""Gymnasium environments of qwalk: ``QuinticWalk-v0``.
+"""Gymnasium environments of qwalk: ``QuinticWalk-v0``, and the one fall rule.
 
 Registration needs only Gymnasium; the env module (and with it MuJoCo) is imported on first use.
+The fall rule (:mod:`qwalk.envs.falls`, numpy only) is shared with the trial protocol.
 """
 
 from __future__ import annotations
@@ -10,7 +11,18 @@ from typing import Any
 
 import gymnasium
 
-__all__ = ["DEFAULT_CONTROL_HZ", "ENV_ID", "MAX_EPISODE_STEPS", "QuinticWalkEnv", "register_envs"]
+from qwalk.envs.falls import FALL_HEIGHT_RATIO, FALL_TILT, FallRule
+
+__all__ = [
+    "DEFAULT_CONTROL_HZ",
+    "ENV_ID",
+    "FALL_HEIGHT_RATIO",
+    "FALL_TILT",
+    "MAX_EPISODE_STEPS",
+    "FallRule",
+    "QuinticWalkEnv",
+    "register_envs",
+]
 
 ENV_ID = "QuinticWalk-v0"
 DEFAULT_CONTROL_HZ = 125.0

@@ -1,4 +1,112 @@
-"""``QuinticWalk-v0``: a humanoid on artificial grass, driven by joint position targets."""
+"""``QuinticWalk-v0``: a humanoid on artificial grass, driven by joint position targets.
+
+## Description
+
+The robot (a :class:`qwalk.robots.robot.Robot`: Wolfgang-OP, OP3 or a user's own) stands on the
+grass of :data:`qwalk.terrain.GRASS` (Coulomb friction 0.5, soft contact, 2 ms physics step)
+and receives a velocity command ``(vx, vy, wz)``. Each step sends one position target per
+actuator and advances the physics by ``n_substeps`` steps of ``model.opt.timestep``, so
+``dt = n_substeps * 0.002 s = 0.008 s`` at the default ``control_hz=125``
+(``n_substeps = round(1 / (control_hz * 0.002))``). The policy that walks is
+:class:`qwalk.WalkController` (quintic-spline engine plus IK); a learnt policy can use the
+same environment.
+
+## Action Space
+
+``Box(low, high, (nu,), float64)``: the position target of each actuator in actuator order
+(``robot.actuator_joints``), bounded by the actuator control ranges. ``nu = 20`` for both
+built-in robots (12 leg joints, 6 arm joints, 2 head joints).
+
+| Num | Action                          | Min              | Max               | Type (Unit) |
+|-----|---------------------------------|------------------|-------------------|-------------|
+| i   | target of actuator i's joint    | ctrlrange[i, 0]  | ctrlrange[i, 1]   | angle (rad) |
+
+## Observation Space
+
+A ``Dict`` of ``float64`` arrays, read from the robot's sensors and joints:
+
+| Key               | Shape | Content                                      | Type (Unit)       |
+|-------------------|-------|----------------------------------------------|-------------------|
+| ``imu_quat``      | (4,)  | IMU site orientation in the world (w,x,y,z)  | quaternion (-)    |
+| ``gyro``          | (3,)  | angular velocity, IMU site frame             | (rad/s)           |
+| ``accelerometer`` | (3,)  | specific force (gravity incl.), IMU frame    | (m/s²)            |
+| ``joint_pos``     | (nu,) | actuated joint positions, actuator order     | angle (rad)       |
+| ``joint_vel``     | (nu,) | actuated joint velocities, actuator order    | (rad/s)           |
+| ``foot_pressure`` | (8,)  | touch: left lf, lb, rf, rb; right lf .. rb   | force (N)         |
+| ``command``       | (3,)  | commanded (vx, vy, wz), trunk heading frame  | (m/s, m/s, rad/s) |
+
+The touch sensors are the four corners of each foot (left-front, left-back, right-front,
+right-back), like the Bit-Bots foot-pressure cells. The sensor values are those of the last
+physics step (MuJoCo evaluates sensors before it integrates).
+
+## Rewards
+
+With ``v_xy`` the horizontal velocity of the trunk in its heading frame (the world frame
+turned by the trunk's yaw) and ``wz`` its yaw rate in the world, the reward of a step is::
+
+    reward = reward_tracking_lin_vel + reward_tracking_ang_vel + reward_alive
+    reward_tracking_lin_vel = w_lin   * exp(-|v_cmd_xy - v_xy|² / sigma)
+    reward_tracking_ang_vel = w_ang   * exp(-(wz_cmd - wz)² / sigma)
+    reward_alive            = w_alive * (0 if the robot fell else 1)
+
+the velocity-tracking kernels of MuJoCo Playground, with defaults ``w_lin = 1.0``,
+``w_ang = 0.5``, ``w_alive = 0.1`` and ``sigma = 0.25`` [(m/s)², (rad/s)²]. Each term is
+returned in ``info`` under its name.
+
+## Starting State
+
+The robot stands in its bent-knee pose: the leg joints are the IK solution of the standing
+pose of the walk engine (trunk at ``trunk_height`` above the soles, pitched by ``trunk_pitch``,
+feet ``foot_distance`` apart; from ``robot.default_params`` or ``options["params"]``), the
+other joints hold ``robot.arm_pose``, the soles lie flat on the grass centred on the world
+origin, heading along +x, at rest. Uniform noise of ``±reset_noise_scale`` [rad] (default
+0.002) is added to the actuated joint positions, drawn from the seeded ``np_random``, so a
+seed gives the same start. The servo targets start at the noise-free standing pose.
+
+## Episode End
+
+* Termination: the robot fell: ``|roll| > 45°`` or ``|pitch| > 45°`` of the trunk, or the
+  trunk origin below half of ``robot.standing_trunk_height`` (the
+  :class:`~qwalk.envs.falls.FallRule` of the protocol, with this reference height).
+* Truncation: after ``max_episode_steps`` steps (1250 = 10 s at 125 Hz for
+  ``QuinticWalk-v0``), by Gymnasium's ``TimeLimit``.
+
+## Info
+
+``base_pos`` (3,) trunk origin in the world [m]; ``base_rpy`` (3,) trunk roll, pitch, yaw
+(ZYX Euler angles) [rad]; ``base_lin_vel`` (3,) trunk origin velocity in the world [m/s];
+``fell`` (bool); ``sim_time`` [s]; after a step also ``reward_tracking_lin_vel``,
+``reward_tracking_ang_vel`` and ``reward_alive``.
+
+## Arguments
+
+``gymnasium.make("QuinticWalk-v0", robot="wolfgang", ...)`` takes:
+
+| Parameter                   | Type              | Default    | Description               |
+|-----------------------------|-------------------|------------|---------------------------|
+| ``robot``                   | str or Robot      | "wolfgang" | name, file path or Robot  |
+| ``render_mode``             | None, "rgb_array" | None       | camera following trunk    |
+| ``control_hz``              | float             | 125        | control rate [Hz]         |
+| ``command``                 | 3 floats          | (0, 0, 0)  | initial (vx, vy, wz)      |
+| ``tracking_lin_vel_weight`` | float             | 1.0        | ``w_lin``                 |
+| ``tracking_ang_vel_weight`` | float             | 0.5        | ``w_ang``                 |
+| ``alive_weight``            | float             | 0.1        | ``w_alive``               |
+| ``tracking_sigma``          | float             | 0.25       | ``sigma`` [(m/s)²]        |
+| ``reset_noise_scale``       | float             | 0.002      | joint noise at reset [rad]|
+| ``width``, ``height``       | int               | 320, 240   | frame size [px]           |
+| ``model``                   | MjModel or None   | None       | the robot on other ground |
+
+``model`` replaces ``robot.make_model()``: the robot's own spec with other terrain (a height
+field, a raised patch), compiled; it must hold the robot's bodies, joints, sites and sensors.
+
+``reset(seed=..., options={"command": (vx, vy, wz), "params": WalkParams})``: both keys are
+optional; ``params`` sets the standing pose of this and later resets.
+``set_command(vx, vy, wz)`` changes the command during an episode.
+
+## Version History
+
+* v0: first version.
+"""
 
 from __future__ import annotations
 
@@ -10,19 +118,15 @@ import mujoco
 import numpy as np
 from gymnasium import spaces
 
-from qwalk.envs import DEFAULT_CONTROL_HZ
+from qwalk.envs import DEFAULT_CONTROL_HZ, FallRule
+from qwalk.envs.model_ids import ModelIds
 from qwalk.errors import QwalkError, RobotError
-from qwalk.gait.engine import WalkEngine
-from qwalk.gait.params import WalkParams
-from qwalk.kinematics.ik import LegIK
-from qwalk.robots.robot import Robot, load_robot
+from qwalk.gait import WalkParams
+from qwalk.kinematics import LegIK, standing_leg_angles
+from qwalk.robots import Robot, load_robot
 
 __all__ = ["QuinticWalkEnv"]
 
-FALL_TILT = math.radians(45.0)
-"""|roll| or |pitch| of the trunk above this ends the episode [rad]."""
-FALL_HEIGHT_RATIO = 0.5
-"""The trunk below this fraction of ``robot.standing_trunk_height`` ends the episode."""
 STANDING_IK_MAX_SOLVES = 10
 """Upper bound on IK solves that bring the standing pose from the bent-knee seed to tolerance."""
 CAMERA_DISTANCE_PER_HEIGHT = 2.0
@@ -31,122 +135,19 @@ CAMERA_ELEVATION = -15.0
 """Elevation of the tracking camera [deg] (negative: looking down)."""
 CAMERA_AZIMUTH = 135.0
 """Azimuth of the tracking camera [deg] (MuJoCo convention; 135: front left of the robot)."""
-_SENSORS = ("imu_quat", "imu_gyro", "imu_acc")
 _RESET_OPTIONS = ("command", "params")
+_RENDER_MODES = ["rgb_array"]
 
 
 class QuinticWalkEnv(gym.Env):
     """A humanoid standing on HLVS-like artificial grass, commanded by joint position targets.
 
-    ## Description
-
-    The robot (a :class:`qwalk.robots.robot.Robot`: Wolfgang-OP, OP3 or a user's own) stands on the
-    grass of :data:`qwalk.terrain.GRASS` (Coulomb friction 0.5, soft contact, 2 ms physics step)
-    and receives a velocity command ``(vx, vy, wz)``. Each step sends one position target per
-    actuator and advances the physics by ``n_substeps`` steps of ``model.opt.timestep``, so
-    ``dt = n_substeps * 0.002 s = 0.008 s`` at the default ``control_hz=125``
-    (``n_substeps = round(1 / (control_hz * 0.002))``). The policy that walks is
-    :class:`qwalk.WalkController` (quintic-spline engine plus IK); a learnt policy can use the
-    same environment.
-
-    ## Action Space
-
-    ``Box(low, high, (nu,), float64)``: the position target of each actuator in actuator order
-    (``robot.actuator_joints``), bounded by the actuator control ranges. ``nu = 20`` for both
-    built-in robots (12 leg joints, 6 arm joints, 2 head joints).
-
-    | Num | Action                          | Min              | Max               | Type (Unit) |
-    |-----|---------------------------------|------------------|-------------------|-------------|
-    | i   | target of actuator i's joint    | ctrlrange[i, 0]  | ctrlrange[i, 1]   | angle (rad) |
-
-    ## Observation Space
-
-    A ``Dict`` of ``float64`` arrays, read from the robot's sensors and joints:
-
-    | Key               | Shape | Content                                      | Type (Unit)       |
-    |-------------------|-------|----------------------------------------------|-------------------|
-    | ``imu_quat``      | (4,)  | IMU site orientation in the world (w,x,y,z)  | quaternion (-)    |
-    | ``gyro``          | (3,)  | angular velocity, IMU site frame             | (rad/s)           |
-    | ``accelerometer`` | (3,)  | specific force (gravity incl.), IMU frame    | (m/s²)            |
-    | ``joint_pos``     | (nu,) | actuated joint positions, actuator order     | angle (rad)       |
-    | ``joint_vel``     | (nu,) | actuated joint velocities, actuator order    | (rad/s)           |
-    | ``foot_pressure`` | (8,)  | touch: left lf, lb, rf, rb; right lf .. rb   | force (N)         |
-    | ``command``       | (3,)  | commanded (vx, vy, wz), trunk heading frame  | (m/s, m/s, rad/s) |
-
-    The touch sensors are the four corners of each foot (left-front, left-back, right-front,
-    right-back), like the Bit-Bots foot-pressure cells. The sensor values are those of the last
-    physics step (MuJoCo evaluates sensors before it integrates).
-
-    ## Rewards
-
-    With ``v_xy`` the horizontal velocity of the trunk in its heading frame (the world frame
-    turned by the trunk's yaw) and ``wz`` its yaw rate in the world, the reward of a step is::
-
-        reward = reward_tracking_lin_vel + reward_tracking_ang_vel + reward_alive
-        reward_tracking_lin_vel = w_lin   * exp(-|v_cmd_xy - v_xy|² / sigma)
-        reward_tracking_ang_vel = w_ang   * exp(-(wz_cmd - wz)² / sigma)
-        reward_alive            = w_alive * (0 if the robot fell else 1)
-
-    the velocity-tracking kernels of MuJoCo Playground, with defaults ``w_lin = 1.0``,
-    ``w_ang = 0.5``, ``w_alive = 0.1`` and ``sigma = 0.25`` [(m/s)², (rad/s)²]. Each term is
-    returned in ``info`` under its name.
-
-    ## Starting State
-
-    The robot stands in its bent-knee pose: the leg joints are the IK solution of the standing
-    pose of the walk engine (trunk at ``trunk_height`` above the soles, pitched by ``trunk_pitch``,
-    feet ``foot_distance`` apart; from ``robot.default_params`` or ``options["params"]``), the
-    other joints hold ``robot.arm_pose``, the soles lie flat on the grass centred on the world
-    origin, heading along +x, at rest. Uniform noise of ``±reset_noise_scale`` [rad] (default
-    0.002) is added to the actuated joint positions, drawn from the seeded ``np_random``, so a
-    seed gives the same start. The servo targets start at the noise-free standing pose.
-
-    ## Episode End
-
-    * Termination: the robot fell: ``|roll| > 45°`` or ``|pitch| > 45°`` of the trunk, or the
-      trunk origin below half of ``robot.standing_trunk_height``.
-    * Truncation: after ``max_episode_steps`` steps (1250 = 10 s at 125 Hz for
-      ``QuinticWalk-v0``), by Gymnasium's ``TimeLimit``.
-
-    ## Info
-
-    ``base_pos`` (3,) trunk origin in the world [m]; ``base_rpy`` (3,) trunk roll, pitch, yaw
-    (ZYX Euler angles) [rad]; ``base_lin_vel`` (3,) trunk origin velocity in the world [m/s];
-    ``fell`` (bool); ``sim_time`` [s]; after a step also ``reward_tracking_lin_vel``,
-    ``reward_tracking_ang_vel`` and ``reward_alive``.
-
-    ## Arguments
-
-    ``gymnasium.make("QuinticWalk-v0", robot="wolfgang", ...)`` takes:
-
-    | Parameter                   | Type              | Default    | Description               |
-    |-----------------------------|-------------------|------------|---------------------------|
-    | ``robot``                   | str or Robot      | "wolfgang" | name, file path or Robot  |
-    | ``render_mode``             | None, "rgb_array" | None       | camera following trunk    |
-    | ``control_hz``              | float             | 125        | control rate [Hz]         |
-    | ``command``                 | 3 floats          | (0, 0, 0)  | initial (vx, vy, wz)      |
-    | ``tracking_lin_vel_weight`` | float             | 1.0        | ``w_lin``                 |
-    | ``tracking_ang_vel_weight`` | float             | 0.5        | ``w_ang``                 |
-    | ``alive_weight``            | float             | 0.1        | ``w_alive``               |
-    | ``tracking_sigma``          | float             | 0.25       | ``sigma`` [(m/s)²]        |
-    | ``reset_noise_scale``       | float             | 0.002      | joint noise at reset [rad]|
-    | ``width``, ``height``       | int               | 320, 240   | frame size [px]           |
-    | ``model``                   | MjModel or None   | None       | the robot on other ground |
-
-    ``model`` replaces ``robot.make_model()``: the robot's own spec with other terrain (a height
-    field, a raised patch), compiled; it must hold the robot's bodies, joints, sites and sensors.
-
-    ``reset(seed=..., options={"command": (vx, vy, wz), "params": WalkParams})``: both keys are
-    optional; ``params`` sets the standing pose of this and later resets.
-    ``set_command(vx, vy, wz)`` changes the command during an episode.
-
-    ## Version History
-
-    * v0: first version.
+    The specification (spaces, rewards, starting state, episode end, info, arguments, version
+    history) is the module docstring of :mod:`qwalk.envs.quintic_walk`.
     """
 
     metadata: ClassVar[dict[str, Any]] = {
-        "render_modes": ["rgb_array"],
+        "render_modes": _RENDER_MODES,
         "render_fps": DEFAULT_CONTROL_HZ,
     }
 
@@ -166,25 +167,12 @@ class QuinticWalkEnv(gym.Env):
         height: int = 240,
         model: mujoco.MjModel | None = None,
     ) -> None:
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise QwalkError(
-                f"render_mode must be None or one of {self.metadata['render_modes']}, "
-                f"got {render_mode!r}"
-            )
-        if tracking_sigma <= 0:
-            raise QwalkError(f"tracking_sigma must be positive, got {tracking_sigma}")
-        if reset_noise_scale < 0:
-            raise QwalkError(f"reset_noise_scale must be >= 0, got {reset_noise_scale}")
+        _check_arguments(render_mode, tracking_sigma, reset_noise_scale)
         self.robot = robot if isinstance(robot, Robot) else load_robot(robot)
         self.render_mode = render_mode
         self.model = self.robot.make_model() if model is None else model
         self.data = mujoco.MjData(self.model)
-        self.n_substeps = round(1.0 / (control_hz * self.model.opt.timestep))
-        if self.n_substeps < 1:
-            raise QwalkError(
-                f"control_hz must be at most {1.0 / self.model.opt.timestep:g} Hz "
-                f"(one physics step of {self.model.opt.timestep} s), got {control_hz}"
-            )
+        self.n_substeps = _substeps(control_hz, self.model.opt.timestep)
         self.dt = self.n_substeps * self.model.opt.timestep
         """Duration of one step [s]."""
         self.metadata = {**self.metadata, "render_fps": 1.0 / self.dt}
@@ -199,85 +187,12 @@ class QuinticWalkEnv(gym.Env):
         self._params = self.robot.default_params
         self._standing: dict[WalkParams, np.ndarray] = {}
         self._ik = LegIK(self.robot)
-        self._resolve_names()
+        self._ids = ModelIds.resolve(self.model, self.robot)
+        self._falls = FallRule(reference_height=self.robot.standing_trunk_height)
         self._renderer: mujoco.Renderer | None = None
-        self._camera = mujoco.MjvCamera()
-        self._camera.type = mujoco.mjtCamera.mjCAMERA_TRACKING
-        self._camera.trackbodyid = self._trunk_id
-        self._camera.distance = CAMERA_DISTANCE_PER_HEIGHT * self.robot.height
-        self._camera.elevation = CAMERA_ELEVATION
-        self._camera.azimuth = CAMERA_AZIMUTH
-
-        unbounded = [
-            self.robot.actuator_joints[i]
-            for i in range(self.model.nu)
-            if not self.model.actuator_ctrllimited[i]
-        ]
-        if unbounded:
-            raise RobotError(
-                f"robot {self.robot.name!r}: the actuators of {unbounded} have no ctrlrange "
-                "(the action space is bounded by the actuator control ranges)"
-            )
-        ctrlrange = self.model.actuator_ctrlrange
-        self.action_space = spaces.Box(
-            low=ctrlrange[:, 0].copy(), high=ctrlrange[:, 1].copy(), dtype=np.float64
-        )
-        nu = self.model.nu
-        self.observation_space = spaces.Dict(
-            {
-                "imu_quat": spaces.Box(-1.0, 1.0, (4,), np.float64),
-                "gyro": spaces.Box(-np.inf, np.inf, (3,), np.float64),
-                "accelerometer": spaces.Box(-np.inf, np.inf, (3,), np.float64),
-                "joint_pos": spaces.Box(-np.inf, np.inf, (nu,), np.float64),
-                "joint_vel": spaces.Box(-np.inf, np.inf, (nu,), np.float64),
-                "foot_pressure": spaces.Box(0.0, np.inf, (8,), np.float64),
-                "command": spaces.Box(-np.inf, np.inf, (3,), np.float64),
-            }
-        )
-
-    def _resolve_names(self) -> None:
-        """Turn every model name the env reads into indices, once."""
-        model, robot = self.model, self.robot
-
-        def lookup(kind: mujoco.mjtObj, name: str) -> int:
-            index = mujoco.mj_name2id(model, kind, name)
-            if index < 0:
-                raise RobotError(f"robot {robot.name!r}: the model has no {kind.name[6:]} {name!r}")
-            return index
-
-        self._trunk_id = lookup(mujoco.mjtObj.mjOBJ_BODY, robot.trunk_body)
-        free = [
-            j
-            for j in range(model.njnt)
-            if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE
-            and model.jnt_bodyid[j] == self._trunk_id
-        ]
-        if not free:
-            raise RobotError(
-                f"robot {robot.name!r}: the trunk body {robot.trunk_body!r} has no free joint"
-            )
-        self._root_qpos = int(model.jnt_qposadr[free[0]])
-        self._root_dof = int(model.jnt_dofadr[free[0]])
-        joints = [lookup(mujoco.mjtObj.mjOBJ_JOINT, name) for name in robot.actuator_joints]
-        self._joint_qpos = model.jnt_qposadr[joints].copy()
-        self._joint_dof = model.jnt_dofadr[joints].copy()
-        legs = robot.leg_joints["left"] + robot.leg_joints["right"]
-        self._leg_index = np.array([robot.actuator_joints.index(name) for name in legs])
-        self._arm_targets = {
-            robot.actuator_joints.index(name): angle for name, angle in robot.arm_pose.items()
-        }
-
-        def sensor_slice(name: str) -> slice:
-            index = lookup(mujoco.mjtObj.mjOBJ_SENSOR, name)
-            start = int(model.sensor_adr[index])
-            return slice(start, start + int(model.sensor_dim[index]))
-
-        self._quat_slice, self._gyro_slice, self._acc_slice = (sensor_slice(s) for s in _SENSORS)
-        pressure = robot.pressure_sensors["left"] + robot.pressure_sensors["right"]
-        self._pressure_index = np.array([sensor_slice(name).start for name in pressure])
-        self._sole_sites = [
-            lookup(mujoco.mjtObj.mjOBJ_SITE, robot.sole_sites[side]) for side in ("left", "right")
-        ]
+        self._camera = _tracking_camera(self._ids.trunk, self.robot.height)
+        self.action_space = _action_space(self.model, self.robot)
+        self.observation_space = _observation_space(self.model.nu)
 
     # ------------------------------------------------------------------ commands and state
 
@@ -294,12 +209,14 @@ class QuinticWalkEnv(gym.Env):
     @property
     def base_pos(self) -> np.ndarray:
         """(3,) position of the trunk origin in the world [m] (a copy)."""
-        return self.data.qpos[self._root_qpos : self._root_qpos + 3].copy()
+        root = self._ids.root_qpos
+        return self.data.qpos[root : root + 3].copy()
 
     @property
     def base_quat(self) -> np.ndarray:
         """(4,) orientation of the trunk in the world, (w, x, y, z) (a copy)."""
-        return self.data.qpos[self._root_qpos + 3 : self._root_qpos + 7].copy()
+        root = self._ids.root_qpos
+        return self.data.qpos[root + 3 : root + 7].copy()
 
     @property
     def base_rpy(self) -> np.ndarray:
@@ -313,32 +230,34 @@ class QuinticWalkEnv(gym.Env):
     @property
     def base_lin_vel(self) -> np.ndarray:
         """(3,) velocity of the trunk origin in the world frame [m/s] (a copy)."""
-        return self.data.qvel[self._root_dof : self._root_dof + 3].copy()
+        dof = self._ids.root_dof
+        return self.data.qvel[dof : dof + 3].copy()
 
     @property
     def base_ang_vel(self) -> np.ndarray:
         """(3,) angular velocity of the trunk in the world frame [rad/s]."""
         trunk_to_world = np.empty(9)
         mujoco.mju_quat2Mat(trunk_to_world, self.base_quat)
-        local = self.data.qvel[self._root_dof + 3 : self._root_dof + 6]
-        return trunk_to_world.reshape(3, 3) @ local
+        dof = self._ids.root_dof
+        return trunk_to_world.reshape(3, 3) @ self.data.qvel[dof + 3 : dof + 6]
 
     def has_fallen(self) -> bool:
-        """Whether the trunk tilts beyond :data:`FALL_TILT` or sank below the fall height."""
-        roll, pitch, _ = self.base_rpy
-        low = self.base_pos[2] < FALL_HEIGHT_RATIO * self.robot.standing_trunk_height
-        return bool(abs(roll) > FALL_TILT or abs(pitch) > FALL_TILT or low)
+        """Whether the trunk tilts beyond the fall angle or sank below the fall height.
+
+        The :class:`~qwalk.envs.falls.FallRule` with ``robot.standing_trunk_height`` as reference.
+        """
+        return bool(self._falls.fallen(self.base_quat[None], self.base_pos[2:])[0])
 
     def observation(self) -> dict[str, np.ndarray]:
-        """The observation of the current state (new arrays; see the class docstring)."""
-        sensordata, data = self.data.sensordata, self.data
+        """The observation of the current state (new arrays; see the module docstring)."""
+        sensordata, data, ids = self.data.sensordata, self.data, self._ids
         return {
-            "imu_quat": sensordata[self._quat_slice].copy(),
-            "gyro": sensordata[self._gyro_slice].copy(),
-            "accelerometer": sensordata[self._acc_slice].copy(),
-            "joint_pos": data.qpos[self._joint_qpos],
-            "joint_vel": data.qvel[self._joint_dof],
-            "foot_pressure": sensordata[self._pressure_index],
+            "imu_quat": sensordata[ids.quat].copy(),
+            "gyro": sensordata[ids.gyro].copy(),
+            "accelerometer": sensordata[ids.acc].copy(),
+            "joint_pos": data.qpos[ids.joint_qpos],
+            "joint_vel": data.qvel[ids.joint_dof],
+            "foot_pressure": sensordata[ids.pressure],
             "command": self._command.copy(),
         }
 
@@ -360,21 +279,13 @@ class QuinticWalkEnv(gym.Env):
         the other joints hold ``robot.arm_pose``. Cached per parameter set.
         """
         if params not in self._standing:
-            idle = WalkEngine(params).update(self.dt, (0.0, 0.0, 0.0), stop=True)
-            left_sole, right_sole = idle.trunk_to_soles()
-            ik = self._ik
-            ik.reset()
-            for _ in range(STANDING_IK_MAX_SOLVES):
-                result = ik.solve(left_sole, right_sole)
-                if (
-                    result.position_error <= ik.position_tolerance
-                    and result.rotation_error <= ik.rotation_tolerance
-                ):
-                    break
+            legs = standing_leg_angles(
+                self._ik, params, control_dt=self.dt, max_solves=STANDING_IK_MAX_SOLVES
+            )
             pose = np.zeros(self.model.nu)
-            for index, angle in self._arm_targets.items():
+            for index, angle in self._ids.arm_targets.items():
                 pose[index] = angle
-            pose[self._leg_index] = result.q
+            pose[self._ids.leg_index] = legs
             self._standing[params] = pose
         return self._standing[params].copy()
 
@@ -398,15 +309,15 @@ class QuinticWalkEnv(gym.Env):
             self._params = options["params"]
         pose = self.standing_pose(self._params)
 
-        model, data = self.model, self.data
+        model, data, joints = self.model, self.data, self._ids.joint_qpos
         mujoco.mj_resetData(model, data)
-        root = self._root_qpos
+        root = self._ids.root_qpos
         data.qpos[root : root + 7] = (0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
-        data.qpos[self._joint_qpos] = pose
+        data.qpos[joints] = pose
         mujoco.mj_kinematics(model, data)
         self._put_soles_on_floor()
         noise = self.np_random.uniform(-self.reset_noise_scale, self.reset_noise_scale, model.nu)
-        data.qpos[self._joint_qpos] += noise
+        data.qpos[joints] += noise
         data.ctrl[:] = pose
         mujoco.mj_forward(model, data)
         return self.observation(), self._info()
@@ -418,13 +329,13 @@ class QuinticWalkEnv(gym.Env):
         the world frame is the trunk frame: the new trunk pose is the inverse of the left sole's
         rotation, shifted so that the midpoint of the soles lands on the origin.
         """
-        data = self.data
-        sole_to_world = data.site_xmat[self._sole_sites[0]].reshape(3, 3)
-        middle = data.site_xpos[self._sole_sites].mean(axis=0)
+        data, soles = self.data, self._ids.sole_sites
+        sole_to_world = data.site_xmat[soles[0]].reshape(3, 3)
+        middle = data.site_xpos[soles].mean(axis=0)
         rotation = sole_to_world.T
         quat = np.empty(4)
         mujoco.mju_mat2Quat(quat, rotation.ravel())
-        root = self._root_qpos
+        root = self._ids.root_qpos
         data.qpos[root : root + 3] = -rotation @ middle
         data.qpos[root + 3 : root + 7] = quat
 
@@ -433,7 +344,7 @@ class QuinticWalkEnv(gym.Env):
 
         Used to put the robot down after it stepped in the air (the reference's reset_position).
         """
-        data, root = self.data, self._root_qpos
+        data, root = self.data, self._ids.root_qpos
         data.qpos[root : root + 3] = (0.0, 0.0, height)
         data.qpos[root + 3 : root + 7] = (math.cos(pitch / 2.0), 0.0, math.sin(pitch / 2.0), 0.0)
         data.qvel[:] = 0.0
@@ -488,3 +399,66 @@ class QuinticWalkEnv(gym.Env):
         if self._renderer is not None:
             self._renderer.close()
             self._renderer = None
+
+
+def _check_arguments(
+    render_mode: str | None, tracking_sigma: float, reset_noise_scale: float
+) -> None:
+    """Raise a QwalkError naming the first constructor argument out of its range."""
+    if render_mode is not None and render_mode not in _RENDER_MODES:
+        raise QwalkError(f"render_mode must be None or one of {_RENDER_MODES}, got {render_mode!r}")
+    if tracking_sigma <= 0:
+        raise QwalkError(f"tracking_sigma must be positive, got {tracking_sigma}")
+    if reset_noise_scale < 0:
+        raise QwalkError(f"reset_noise_scale must be >= 0, got {reset_noise_scale}")
+
+
+def _substeps(control_hz: float, timestep: float) -> int:
+    """Physics steps of ``timestep`` [s] per control tick at ``control_hz`` [Hz] (at least 1)."""
+    n_substeps = round(1.0 / (control_hz * timestep))
+    if n_substeps < 1:
+        raise QwalkError(
+            f"control_hz must be at most {1.0 / timestep:g} Hz "
+            f"(one physics step of {timestep} s), got {control_hz}"
+        )
+    return n_substeps
+
+
+def _tracking_camera(trunk: int, robot_height: float) -> mujoco.MjvCamera:
+    """A camera that follows body ``trunk`` from the front left, at a distance scaled by height."""
+    camera = mujoco.MjvCamera()
+    camera.type = mujoco.mjtCamera.mjCAMERA_TRACKING
+    camera.trackbodyid = trunk
+    camera.distance = CAMERA_DISTANCE_PER_HEIGHT * robot_height
+    camera.elevation = CAMERA_ELEVATION
+    camera.azimuth = CAMERA_AZIMUTH
+    return camera
+
+
+def _action_space(model: mujoco.MjModel, robot: Robot) -> spaces.Box:
+    """The actuator control ranges as a Box; a RobotError if an actuator has none."""
+    unbounded = [
+        robot.actuator_joints[i] for i in range(model.nu) if not model.actuator_ctrllimited[i]
+    ]
+    if unbounded:
+        raise RobotError(
+            f"robot {robot.name!r}: the actuators of {unbounded} have no ctrlrange "
+            "(the action space is bounded by the actuator control ranges)"
+        )
+    ctrlrange = model.actuator_ctrlrange
+    return spaces.Box(low=ctrlrange[:, 0].copy(), high=ctrlrange[:, 1].copy(), dtype=np.float64)
+
+
+def _observation_space(nu: int) -> spaces.Dict:
+    """The observation space for ``nu`` actuators (see "Observation Space")."""
+    return spaces.Dict(
+        {
+            "imu_quat": spaces.Box(-1.0, 1.0, (4,), np.float64),
+            "gyro": spaces.Box(-np.inf, np.inf, (3,), np.float64),
+            "accelerometer": spaces.Box(-np.inf, np.inf, (3,), np.float64),
+            "joint_pos": spaces.Box(-np.inf, np.inf, (nu,), np.float64),
+            "joint_vel": spaces.Box(-np.inf, np.inf, (nu,), np.float64),
+            "foot_pressure": spaces.Box(0.0, np.inf, (8,), np.float64),
+            "command": spaces.Box(-np.inf, np.inf, (3,), np.float64),
+        }
+    )

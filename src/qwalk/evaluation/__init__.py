@@ -3,4 +3,67 @@ report, and the push and rough-ground benchmarks.
 
 May import everything below it (``qwalk.envs`` and down); never Optuna, ``qwalk.optimize`` or the
 CLI.
+
+Modules: ``protocol`` (the trial protocol, :func:`evaluate`), ``walk`` (one walk with a report,
+:func:`run_walk`), ``search`` (what the stabilizer benchmarks share), ``push`` (push recovery),
+``rough_ground`` (walking over a bumpy height field), ``tuning`` (the PID gain search).
 """
+
+from __future__ import annotations
+
+from qwalk.evaluation.protocol import (
+    DIRECTIONS,
+    PROTOCOLS,
+    EvaluationResult,
+    ProtocolConfig,
+    RunRecord,
+    evaluate,
+    scalarize,
+)
+from qwalk.evaluation.push import (
+    PUSH_COMMAND,
+    PUSH_DIRECTIONS,
+    PUSH_DURATION,
+    push_benchmark,
+    push_survived,
+    push_table,
+)
+from qwalk.evaluation.rough_ground import (
+    FIELD_EXTENT,
+    FIELD_RESOLUTION,
+    FLAT_START,
+    grass_heightfield,
+    make_heightfield_model,
+    rough_ground_benchmark,
+    rough_ground_table,
+)
+from qwalk.evaluation.tuning import AXIS_DIRECTIONS, GAIN_GRIDS, tune_pid
+from qwalk.evaluation.walk import WalkReport, run_walk
+
+__all__ = [
+    "AXIS_DIRECTIONS",
+    "DIRECTIONS",
+    "FIELD_EXTENT",
+    "FIELD_RESOLUTION",
+    "FLAT_START",
+    "GAIN_GRIDS",
+    "PROTOCOLS",
+    "PUSH_COMMAND",
+    "PUSH_DIRECTIONS",
+    "PUSH_DURATION",
+    "EvaluationResult",
+    "ProtocolConfig",
+    "RunRecord",
+    "WalkReport",
+    "evaluate",
+    "grass_heightfield",
+    "make_heightfield_model",
+    "push_benchmark",
+    "push_survived",
+    "push_table",
+    "rough_ground_benchmark",
+    "rough_ground_table",
+    "run_walk",
+    "scalarize",
+    "tune_pid",
+]

@@ -15,7 +15,6 @@ NaN counts as a fall, and its reason is recorded.
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
@@ -24,11 +23,12 @@ import mujoco
 import numpy as np
 from mujoco import rollout
 
-from qwalk.control.controller import WalkController
-from qwalk.control.stabilizer import StabilizerConfig
+from qwalk.control import StabilizerConfig, WalkController
+from qwalk.envs import FALL_HEIGHT_RATIO, FALL_TILT, FallRule
 from qwalk.envs.quintic_walk import QuinticWalkEnv
-from qwalk.gait.params import WalkParams
-from qwalk.robots.robot import Robot, load_robot
+from qwalk.gait import WalkParams
+from qwalk.geometry import rotation_z, wrap_angle, yaws
+from qwalk.robots import Robot, load_robot
 
 DIRECTIONS: dict[str, tuple[float, float, float]] = {
     "forward": (1.0, 0.0, 0.0),
@@ -84,7 +84,7 @@ class ProtocolConfig:
     """Time after the ramp with the walk stopped; a fall then still counts [s]."""
     standing_seconds: float = 3.0
     """Length of the standing test; the stop command is held throughout [s]."""
-    fall_angle: float = math.radians(45.0)
+    fall_angle: float = FALL_TILT
     """|roll| or |pitch| above this is a fall [rad]."""
     max_steps_per_direction: int = 100
     """Upper bound on the ladder length (the reference's 100 iterations)."""
@@ -188,6 +188,12 @@ class TrialRunner:
         model = self.env.model
         trunk = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, robot.trunk_body)
         self._root = int(model.jnt_qposadr[model.body_jntadr[trunk]])
+        self._falls = FallRule(
+            reference_height=params.trunk_height,
+            tilt_limit=config.fall_angle,
+            height_ratio=FALL_HEIGHT_RATIO,
+        )
+        """The fall rule with the trunk height of ``params`` as the reference height."""
 
     def reinitialise(self) -> None:
         """Step in the air without gravity, then put the robot down in the pose of the params.
@@ -235,7 +241,7 @@ class TrialRunner:
         )
         self.controller.stop = standing
         start_pos = data.qpos[root : root + 3].copy()
-        self._last_yaw = start_yaw = _yaw(data.qpos[root + 3 : root + 7])
+        self._last_yaw = start_yaw = float(yaws(data.qpos[None, root + 3 : root + 7])[0])
         self._yaw_total = 0.0
         self._time = data.time
         step = self._step_closed_loop if self.controller.stabilizer else self._step_open_loop
@@ -250,7 +256,7 @@ class TrialRunner:
                 return _RunOutcome(np.zeros(3), 0.0, True, reason)
         self.sim_seconds += tick * env.dt
         travelled = data.qpos[root : root + 3] - start_pos
-        heading = _rotation_z(-start_yaw) @ travelled
+        heading = rotation_z(-start_yaw) @ travelled
         return _RunOutcome(heading, self._yaw_total, False, "")
 
     def _step_open_loop(self, command: tuple[float, ...], n: int) -> tuple[int, str]:
@@ -311,17 +317,16 @@ class TrialRunner:
         tests = (
             (diverged, "diverged: MuJoCo instability warning"),
             (ik_errors > self.config.ik_error_limit, "IK failed: sole error {ik:.3f} m"),
-            (_tilts(quats) > self.config.fall_angle, "fell: trunk tilted beyond the fall angle"),
-            (height < 0.5 * self.params.trunk_height, "fell: trunk below half the trunk height"),
+            *self._falls.checks(quats, height),
         )
         failed = np.logical_or.reduce([mask for mask, _ in tests])
         if failed.any():
             tick = int(np.argmax(failed))
             reason = next(text for mask, text in tests if mask[tick])
             return tick + 1, reason.format(ik=ik_errors[tick])
-        yaws = _yaws(quats)
-        self._yaw_total += float(np.sum(_wrap(np.diff(yaws, prepend=self._last_yaw))))
-        self._last_yaw, self._time = float(yaws[-1]), float(times[-1])
+        headings = yaws(quats)
+        self._yaw_total += float(np.sum(wrap_angle(np.diff(headings, prepend=self._last_yaw))))
+        self._last_yaw, self._time = float(headings[-1]), float(times[-1])
         return len(states), ""
 
     def close(self) -> None:
@@ -341,33 +346,6 @@ class _RunOutcome:
 
 _STATE = mujoco.mjtState.mjSTATE_FULLPHYSICS
 """The state a rollout starts from and records: time, qpos, qvel, act, mocap and plugins."""
-
-
-def _tilts(quats_wxyz: np.ndarray) -> np.ndarray:
-    """(n,) larger of |roll| and |pitch| (ZYX Euler angles) of (n, 4) trunk quaternions [rad]."""
-    w, x, y, z = quats_wxyz.T
-    roll = np.arctan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
-    pitch = np.arcsin(np.clip(2.0 * (w * y - z * x), -1.0, 1.0))
-    return np.maximum(np.abs(roll), np.abs(pitch))
-
-
-def _yaws(quats_wxyz: np.ndarray) -> np.ndarray:
-    """(n,) heading [rad] of (n, 4) trunk quaternions."""
-    w, x, y, z = quats_wxyz.T
-    return np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-
-
-def _yaw(quat_wxyz: np.ndarray) -> float:
-    return float(_yaws(quat_wxyz[None])[0])
-
-
-def _wrap(angle: np.ndarray) -> np.ndarray:
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
-
-
-def _rotation_z(yaw: float) -> np.ndarray:
-    c, s = math.cos(yaw), math.sin(yaw)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 def measure_run(trial: TrialRunner, name: str, speed: float) -> RunRecord:

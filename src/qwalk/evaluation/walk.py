@@ -10,13 +10,13 @@ import math
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
+from typing import Any, NamedTuple
 
-from qwalk.control.controller import WalkController
-from qwalk.control.stabilizer import StabilizerConfig
+from qwalk.control import StabilizerConfig, WalkController
 from qwalk.envs.quintic_walk import QuinticWalkEnv
 from qwalk.errors import QwalkError
-from qwalk.gait.params import WalkParams
-from qwalk.robots.robot import Robot, load_robot
+from qwalk.gait import WalkParams
+from qwalk.robots import Robot, load_robot
 
 __all__ = ["WalkReport", "run_walk"]
 
@@ -128,32 +128,16 @@ def run_walk(
     writer = _video_writer(video) if video is not None else None
     env = QuinticWalkEnv(robot, render_mode="rgb_array" if writer else None)
     controller = WalkController(robot, params, control_dt=env.dt, stabilizer=stabilizer)
-    frame_every = max(1, round(1.0 / (VIDEO_FPS * env.dt)))
     try:
-        obs, info = env.reset(seed=seed, options={"command": cmd, "params": params})
-        start_pos, start_yaw = info["base_pos"], info["base_rpy"][2]
-        yaw_total, last_yaw = 0.0, start_yaw
-        engine_s = ik_s = physics_s = 0.0
-        ticks, fell, n_ticks = 0, False, round(seconds / env.dt)
-        while ticks < n_ticks and not fell:
-            ticks += 1
-            action = controller.act(obs)
-            start = time.perf_counter()
-            obs, _, fell, _, info = env.step(action)
-            physics_s += time.perf_counter() - start
-            engine_s += controller.engine_us / _US_PER_S
-            ik_s += controller.ik_us / _US_PER_S
-            yaw = info["base_rpy"][2]
-            yaw_total += math.remainder(yaw - last_yaw, 2.0 * math.pi)
-            last_yaw = yaw
-            if writer is not None and ticks % frame_every == 0:
-                writer.append_data(env.render())
+        obs, start = env.reset(seed=seed, options={"command": cmd, "params": params})
+        walked = _walk(env, controller, obs, start, round(seconds / env.dt), writer)
     finally:
         env.close()
         if writer is not None:
             writer.close()
-    sim_time = ticks * env.dt
-    dx, dy = (info["base_pos"] - start_pos)[:2]
+    sim_time = walked.ticks * env.dt
+    dx, dy = (walked.info["base_pos"] - start["base_pos"])[:2]
+    start_yaw = start["base_rpy"][2]
     cos_yaw, sin_yaw = math.cos(start_yaw), math.sin(start_yaw)
     forward, left = cos_yaw * dx + sin_yaw * dy, -sin_yaw * dx + cos_yaw * dy
     return WalkReport(
@@ -161,19 +145,65 @@ def run_walk(
         command=tuple(float(c) for c in cmd),
         seconds=float(seconds),
         sim_time=sim_time,
-        wall_time=engine_s + ik_s + physics_s,
+        wall_time=walked.engine_s + walked.ik_s + walked.physics_s,
         displacement=(float(forward), float(left)),
         distance=math.hypot(forward, left),
         mean_velocity=(float(forward / sim_time), float(left / sim_time)),
-        yaw=yaw_total,
-        mean_yaw_rate=yaw_total / sim_time,
-        fell=bool(fell),
-        ticks=ticks,
-        engine_us=engine_s / ticks * _US_PER_S,
-        ik_us=ik_s / ticks * _US_PER_S,
-        physics_us=physics_s / ticks * _US_PER_S,
+        yaw=walked.yaw,
+        mean_yaw_rate=walked.yaw / sim_time,
+        fell=bool(walked.fell),
+        ticks=walked.ticks,
+        engine_us=walked.engine_s / walked.ticks * _US_PER_S,
+        ik_us=walked.ik_s / walked.ticks * _US_PER_S,
+        physics_us=walked.physics_s / walked.ticks * _US_PER_S,
         video=None if video is None else str(video),
     )
+
+
+class _Walked(NamedTuple):
+    """What the closed loop of :func:`_walk` leaves: the last info, the heading and the timing."""
+
+    ticks: int
+    fell: bool
+    info: dict[str, Any]
+    yaw: float
+    """Heading change, unwrapped [rad]."""
+    engine_s: float
+    """Wall time of the walk engine [s]; ``ik_s`` and ``physics_s`` likewise."""
+    ik_s: float
+    physics_s: float
+
+
+def _walk(
+    env: QuinticWalkEnv,
+    controller: WalkController,
+    obs: dict[str, Any],
+    info: dict[str, Any],
+    n_ticks: int,
+    writer: Any,
+) -> _Walked:
+    """Up to ``n_ticks`` ticks from observation ``obs`` and info ``info``, ended by a fall.
+
+    Renders a frame to ``writer`` (if not None) every round(1 / (VIDEO_FPS dt)) ticks.
+    """
+    frame_every = max(1, round(1.0 / (VIDEO_FPS * env.dt)))
+    yaw_total, last_yaw = 0.0, info["base_rpy"][2]
+    engine_s = ik_s = physics_s = 0.0
+    ticks, fell = 0, False
+    while ticks < n_ticks and not fell:
+        ticks += 1
+        action = controller.act(obs)
+        start = time.perf_counter()
+        obs, _, fell, _, info = env.step(action)
+        physics_s += time.perf_counter() - start
+        engine_s += controller.engine_us / _US_PER_S
+        ik_s += controller.ik_us / _US_PER_S
+        yaw = info["base_rpy"][2]
+        yaw_total += math.remainder(yaw - last_yaw, 2.0 * math.pi)
+        last_yaw = yaw
+        if writer is not None and ticks % frame_every == 0:
+            writer.append_data(env.render())
+    return _Walked(ticks, fell, info, yaw_total, engine_s, ik_s, physics_s)
 
 
 def _video_writer(path: str | Path):  # type: ignore[no-untyped-def]

@@ -18,9 +18,16 @@ from pathlib import Path
 from typing import Any
 
 from qwalk.errors import ParameterError
-from qwalk.yamlio import read_mapping, write_mapping
+from qwalk.yamlio import MappingFormat, to_mapping
 
 __all__ = ["WalkParams"]
+
+_FORMAT = MappingFormat(
+    file="walk parameter file",
+    unknown_key="unknown walk parameter '{key}' (valid: {valid})",
+    not_mapping="walk parameters must be a mapping name -> value, got {type}",
+)
+"""The flat YAML file of :meth:`WalkParams.from_yaml` and its messages."""
 
 
 def _param(default: float, lo: float, hi: float, doc: str, *, open_lo: bool = False) -> Any:
@@ -166,19 +173,11 @@ class WalkParams:
             ParameterError: an unknown name (the message lists the valid ones), a value that is
                 not a number or a value out of its bounds.
         """
-        if not isinstance(values, dict):
-            raise ParameterError(
-                f"walk parameters must be a mapping name -> value, got {type(values).__name__}"
-            )
-        names = [f.name for f in dataclasses.fields(cls)]
-        for key in values:
-            if key not in names:
-                raise ParameterError(f"unknown walk parameter '{key}' (valid: {', '.join(names)})")
-        return cls(**values)
+        return _FORMAT.from_mapping(cls, values)
 
     def to_dict(self) -> dict[str, float]:
         """All parameters as ``name -> value``, in declaration order."""
-        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        return to_mapping(self)
 
     def replace(self, **changes: float) -> WalkParams:
         """A copy with some parameters changed (validated like :meth:`from_dict`)."""
@@ -192,9 +191,8 @@ class WalkParams:
             ParameterError: the file is missing or not valid YAML (the message names the file),
                 or a name or value is invalid (see :meth:`from_dict`).
         """
-        values = read_mapping(path, "walk parameter file")
-        return cls.from_dict(values)
+        return _FORMAT.read(cls, path)
 
     def to_yaml(self, path: str | Path) -> Path:
         """Write all parameters as a flat YAML mapping, in declaration order; returns the path."""
-        return write_mapping(path, self.to_dict())
+        return _FORMAT.write(self, path)

@@ -22,7 +22,7 @@ from operator import itemgetter
 
 import numpy as np
 
-__all__ = ["MIN_INTERVAL", "Knot", "PoseSpline", "QuinticSpline"]
+__all__ = ["MIN_INTERVAL", "Knot", "PoseSpline", "QuinticSpline", "State6"]
 
 MIN_INTERVAL = 1e-5
 """Intervals between knots of this length [s] or shorter are skipped (they make a step)."""
@@ -32,6 +32,9 @@ POSE_AXES = ("x", "y", "z", "roll", "pitch", "yaw")
 
 Knot = tuple[float, float, float, float]
 """A knot ``(t [s], position, velocity [/s], acceleration [/s²])``."""
+
+State6 = tuple[tuple[float, float, float], ...]
+"""Six ``(pos, vel, acc)`` triples in the axis order x, y, z, roll, pitch, yaw (a pose state)."""
 
 
 def _quintic_coefficients(
@@ -223,7 +226,7 @@ class PoseSpline:
         x, y, z, roll, pitch, yaw = self._axes
         return x.pos(t), y.pos(t), z.pos(t), roll.pos(t), pitch.pos(t), yaw.pos(t)
 
-    def state(self, t: float) -> tuple[tuple[float, float, float], ...]:
+    def state(self, t: float) -> State6:
         """Six ``(pos, vel, acc)`` triples at time ``t`` [s], in axis order."""
         return tuple(axis.state(t) for axis in self._axes)
 

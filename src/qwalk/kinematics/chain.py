@@ -1,12 +1,12 @@
 """Batched kinematics of the two trunk-to-sole leg chains, vectorised over the ticks of a run.
 
-The numerical core of `qwalk.kinematics.ik.LegIK.solve_batch`, in numpy: the constants of each
-leg's chain
-read once from the fixed-base MuJoCo model (`leg_chain`, `LegChain`), their forward kinematics
-(`chain_forward`) and geometric Jacobians (`chain_jacobian`), which equal MuJoCo's to round-off,
-the sole pose errors (`pose_errors`, `rotation_vectors`) and the small solvers of the batched
-Newton step (`cholesky_solve`) and of its initial guess (`interpolate`). MuJoCo itself only
-reads the model and converts the rare rotations near π.
+The numerical core of `LegIK.solve_batch` (driven by `qwalk.kinematics.batch`), in numpy: the
+constants of each leg's chain read once from the fixed-base MuJoCo model (`leg_chain`,
+`LegChain`), their forward kinematics (`chain_forward`) and geometric Jacobians
+(`chain_jacobian`), which equal MuJoCo's to round-off, the sole pose errors (`pose_errors`,
+`rotation_vectors`) and the small solvers of the batched Newton step (`cholesky_solve`) and of
+its initial guess (`interpolate`). MuJoCo itself only reads the model and converts the rare
+rotations near π.
 
 Why not MuJoCo: a run's open-loop targets are all known before the physics runs, and one numpy
 operation per joint over all ticks at once is much cheaper than one `mj_kinematics` /

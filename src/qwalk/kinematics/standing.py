@@ -9,8 +9,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from qwalk.gait.engine import WalkEngine
-from qwalk.gait.params import WalkParams
+from qwalk.gait import WalkEngine, WalkParams
 
 if TYPE_CHECKING:
     from qwalk.kinematics.ik import LegIK

@@ -9,20 +9,26 @@ speed and one increment above, and fails if the best of the two falls below 90 %
 from __future__ import annotations
 
 import csv
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import yaml
 
 from qwalk.errors import QwalkError
-from qwalk.evaluation.protocol import (
-    DIRECTIONS,
-    evaluate,
-    scalarize,
-)
-from qwalk.gait.params import WalkParams
+from qwalk.evaluation import DIRECTIONS, evaluate, scalarize
+from qwalk.gait import WalkParams
 from qwalk.optimize.paper import TABLE2
-from qwalk.robots.robot import load_robot
+from qwalk.optimize.study import (
+    StudyConfig,
+    best_trial,
+    load_existing_study,
+    run_to_budget,
+    snapshot,
+    trial_params,
+    trial_scalarized,
+    wall_seconds,
+)
+from qwalk.robots import load_robot
 
 CANDIDATES = 10
 """Pareto trials, best scalarized first, that a baseline re-evaluates under the paper's protocol:
@@ -65,8 +71,6 @@ class Summary:
 def write_baseline(robot_name: str, study_name: str, storage: str, out: Path) -> Summary:
     """Write ``out``: the best of the top Pareto trials by the paper's protocol, its summary, the
     Pareto front as CSV and the plots."""
-    from qwalk.optimize.study import best_trial, load_existing_study, trial_params, trial_scalarized
-
     robot = load_robot(robot_name)
     study = load_existing_study(study_name, storage)
     candidates = _candidates(study.best_trials, trial_scalarized) or [best_trial(study)]
@@ -79,8 +83,6 @@ def write_baseline(robot_name: str, study_name: str, storage: str, out: Path) ->
     params.to_yaml(out / "best.yaml")
     trials = study.get_trials(deepcopy=False)
     complete = [t for t in trials if t.state.name == "COMPLETE"]
-    starts = [t.datetime_start for t in trials if t.datetime_start]
-    ends = [t.datetime_complete for t in trials if t.datetime_complete]
     best_commands = {}
     for name in DIRECTIONS:
         walked = [run for run in result.runs if run.direction == name and not run.fell]
@@ -93,7 +95,7 @@ def write_baseline(robot_name: str, study_name: str, storage: str, out: Path) ->
         sampler=str(study.user_attrs.get("sampler", study_name.rpartition("-")[2])),
         trials_complete=len(complete),
         trials_failed=sum(t.state.name == "FAIL" for t in trials),
-        wall_hours=(max(ends) - min(starts)).total_seconds() / 3600.0 if ends else 0.0,
+        wall_hours=wall_seconds(trials) / 3600.0,
         best_trial=best.number,
         max_speeds={k: round(float(v), 4) for k, v in result.max_speeds.items()},
         best_commands={k: round(v, 4) for k, v in best_commands.items()},
@@ -256,33 +258,20 @@ def compare_samplers(
     Each study lives in its own journal file, so an interrupted comparison resumes where it
     stopped: a study that already holds its budget is only read.
     """
-    from qwalk.optimize.study import StudyConfig, create_study, optimize, snapshot
-
     folder.mkdir(parents=True, exist_ok=True)
     lines = [
         f"| sampler | trials | best f | wall time [min] ({robot}, {jobs} workers) |",
         "|---|---|---|---|",
     ]
+    every_run = StudyConfig(robot=robot, jobs=jobs, seed=seed)
     for sampler, budget in runs:
         name = f"{robot}-{sampler}-{budget}"
-        config = StudyConfig(
-            robot=robot,
-            sampler=sampler,
-            storage=f"journal:///{folder / name}.log",
-            study_name=name,
-            trials=budget,
-            jobs=jobs,
-            seed=seed,
+        storage = f"journal:///{folder / name}.log"
+        study = run_to_budget(
+            replace(every_run, sampler=sampler, storage=storage, study_name=name, trials=budget)
         )
-        done = snapshot(create_study(config)).finished
-        if done < budget:
-            optimize(StudyConfig(**{**asdict(config), "trials": budget - done}))
-        study = create_study(config)
         final = snapshot(study)
-        trials = study.get_trials(deepcopy=False)
-        starts = [t.datetime_start for t in trials if t.datetime_start]
-        ends = [t.datetime_complete for t in trials if t.datetime_complete]
-        minutes = (max(ends) - min(starts)).total_seconds() / 60.0 if ends else 0.0
+        minutes = wall_seconds(study.get_trials(deepcopy=False)) / 60.0
         lines.append(
             f"| {sampler} | {final.finished} | {final.best_scalarized:.3f} | {minutes:.1f} |"
         )

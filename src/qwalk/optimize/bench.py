@@ -12,11 +12,12 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from qwalk.errors import QwalkError
-from qwalk.gait.engine import WalkEngine
-from qwalk.gait.params import WalkParams
+from qwalk.gait import WalkEngine, WalkParams
+from qwalk.optimize.baseline import STUDIES, Summary
+from qwalk.optimize.study import StudyConfig, run_to_budget, snapshot
 
 if TYPE_CHECKING:
-    from qwalk.robots.robot import Robot
+    from qwalk.robots import Robot
 
 __all__ = ["SECTIONS", "bench_engine", "bench_loop", "bench_recipe", "bench_trial", "run_bench"]
 
@@ -89,8 +90,8 @@ def bench_loop(robot: str = "wolfgang", seconds: float = 10.0, repeats: int = 3)
     factor. The fastest of ``repeats`` runs is kept: the machine is shared.
     """
 
-    from qwalk.evaluation.walk import run_walk
-    from qwalk.robots.robot import load_robot
+    from qwalk.evaluation import run_walk
+    from qwalk.robots import load_robot
 
     loaded = load_robot(robot)
     reports = [
@@ -137,8 +138,8 @@ def bench_trial(robot: str = "wolfgang", trials: int = 20, seed: int = 0) -> dic
     mean of the ``trials`` mmotpe trials (mostly early, cheap ones: an optimistic figure; the
     ``recipe`` section and a real study measure it).
     """
-    from qwalk.evaluation.protocol import ProtocolConfig, evaluate
-    from qwalk.robots.robot import load_robot
+    from qwalk.evaluation import ProtocolConfig, evaluate
+    from qwalk.robots import load_robot
 
     loaded = load_robot(robot)
     good = {
@@ -180,8 +181,6 @@ def bench_recipe(robot: str = "wolfgang", trials: int = 50, jobs: int = 2, seed:
     baseline (``studies/<robot>/summary.yaml``), its measured wall time and trial count are
     reported beside it: the real recipe, not a projection.
     """
-    from qwalk.optimize.baseline import STUDIES, Summary
-
     wall, sim, final = _timed_study(robot, "recipe", trials=trials, jobs=jobs, seed=seed)
     figures = {
         "robot": robot,
@@ -204,8 +203,6 @@ def bench_recipe(robot: str = "wolfgang", trials: int = 50, jobs: int = 2, seed:
 
 def _timed_study(robot: str, sampler: str, *, trials: int, jobs: int, seed: int) -> tuple:
     """Run a fresh study in a temporary journal: (wall [s], simulated [s], final Progress)."""
-    from qwalk.optimize.study import StudyConfig, create_study, optimize
-
     with tempfile.TemporaryDirectory() as folder:
         config = StudyConfig(
             robot=robot,
@@ -216,10 +213,10 @@ def _timed_study(robot: str, sampler: str, *, trials: int, jobs: int, seed: int)
             seed=seed,
         )
         start = time.perf_counter()
-        final = optimize(config).progress
+        study = run_to_budget(config)
         wall = time.perf_counter() - start
-        study = create_study(config)
         sim = sum(trial.user_attrs.get("sim_seconds", 0.0) for trial in study.get_trials())
+        final = snapshot(study)
     return wall, sim, final
 
 

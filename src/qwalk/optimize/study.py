@@ -15,7 +15,7 @@ import socket
 import time
 import warnings
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from urllib.parse import urlparse
 
@@ -28,9 +28,9 @@ from optuna.study import Study, StudyDirection
 from optuna.trial import FrozenTrial, TrialState
 
 from qwalk.errors import QwalkError
-from qwalk.evaluation.protocol import DIRECTIONS, PROTOCOLS, EvaluationResult, evaluate, scalarize
-from qwalk.gait.params import WalkParams
-from qwalk.robots.robot import Robot, load_robot
+from qwalk.evaluation import DIRECTIONS, PROTOCOLS, EvaluationResult, evaluate, scalarize
+from qwalk.gait import WalkParams
+from qwalk.robots import Robot, load_robot
 
 N_OBJECTIVES = len(DIRECTIONS)
 MOTPE_STARTUP_TRIALS = 11 * N_OBJECTIVES - 1
@@ -413,6 +413,25 @@ def optimize(
     return OptimizeResult(
         progress=final, lost_workers=sum(process.exitcode != 0 for process in workers)
     )
+
+
+def run_to_budget(config: StudyConfig) -> Study:
+    """Run the study of ``config`` until it holds ``config.trials`` finished trials; return it.
+
+    A study that already holds its budget is only read, so an interrupted run resumes where it
+    stopped.
+    """
+    done = snapshot(create_study(config)).finished
+    if done < config.trials:
+        optimize(replace(config, trials=config.trials - done))
+    return create_study(config)
+
+
+def wall_seconds(trials: list[FrozenTrial]) -> float:
+    """First trial start to last trial end [s]; 0 while no trial has ended."""
+    starts = [t.datetime_start for t in trials if t.datetime_start]
+    ends = [t.datetime_complete for t in trials if t.datetime_complete]
+    return (max(ends) - min(starts)).total_seconds() if ends else 0.0
 
 
 def best_trial(study: Study) -> FrozenTrial:

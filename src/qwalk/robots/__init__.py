@@ -3,4 +3,43 @@ derived default parameters and search space.
 
 May import ``qwalk.gait`` and ``qwalk.kinematics`` (to derive what a robot can reach), never
 ``qwalk.control`` or anything above it.
+
+Modules, bottom-up (each imports only those before it): ``build`` (the MjSpec build steps and
+their inputs), ``robot`` (the ``Robot`` type, search-space rules, the final check of every
+loader), ``derive`` (defaults and search ranges from the kinematics), ``urdf`` (the URDF import),
+``registry`` (the built-in robots, ``robot.yaml`` and :func:`load_robot`).
 """
+
+from __future__ import annotations
+
+from qwalk.robots.build import PRESSURE_CORNERS, ModelSource, SiteSpec
+from qwalk.robots.derive import (
+    DEFAULT_FOOT_RISE_RATIO,
+    DEFAULT_HEIGHT_RATIO,
+    derive_default_params,
+    derive_search_space,
+    stance_height_limit,
+)
+from qwalk.robots.registry import list_robots, load_robot, models_dir
+from qwalk.robots.robot import COMMON_SEARCH_SPACE, ROBOT_SEARCH_KEYS, Robot
+from qwalk.robots.urdf import ARMATURE_PER_TORQUE, SERVO_SATURATION_ERROR, load_urdf_robot
+
+__all__ = [
+    "ARMATURE_PER_TORQUE",
+    "COMMON_SEARCH_SPACE",
+    "DEFAULT_FOOT_RISE_RATIO",
+    "DEFAULT_HEIGHT_RATIO",
+    "PRESSURE_CORNERS",
+    "ROBOT_SEARCH_KEYS",
+    "SERVO_SATURATION_ERROR",
+    "ModelSource",
+    "Robot",
+    "SiteSpec",
+    "derive_default_params",
+    "derive_search_space",
+    "list_robots",
+    "load_robot",
+    "load_urdf_robot",
+    "models_dir",
+    "stance_height_limit",
+]

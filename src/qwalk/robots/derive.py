@@ -31,18 +31,15 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
 
 from qwalk.errors import RobotError
-from qwalk.gait.engine import WalkEngine
-from qwalk.gait.params import WalkParams
-from qwalk.kinematics.ik import LegIK
-
-if TYPE_CHECKING:
-    from qwalk.robots.robot import Robot
+from qwalk.gait import WalkParams
+from qwalk.geometry import SIDES
+from qwalk.kinematics import LegIK, standing_leg_angles
+from qwalk.robots.robot import Robot
 
 __all__ = ["derive_default_params", "derive_search_space", "stance_height_limit"]
 
@@ -71,8 +68,8 @@ BALANCE_ITERATIONS = 4
 """Trunk offset corrections that bring the centre of mass over the middle of the soles."""
 START_HEIGHT_RATIOS = (1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4)
 """Trunk heights tried, per the standing height, for a first reachable stance."""
-_SIDES = ("left", "right")
 _CONTROL_DT = 0.008
+"""[s] Control period of the idle engine step whose pose balances the default stance."""
 
 
 class _Reach:
@@ -112,7 +109,7 @@ class _Reach:
         model = self.ik.model
         data = mujoco.MjData(model)
         mujoco.mj_kinematics(model, data)
-        left, right = (data.site_xpos[model.site(self.robot.sole_sites[s]).id] for s in _SIDES)
+        left, right = (data.site_xpos[model.site(self.robot.sole_sites[s]).id] for s in SIDES)
         return float(abs(left[1] - right[1]))
 
     def highest(self, d: float) -> float:
@@ -207,13 +204,6 @@ def derive_search_space(robot: Robot) -> dict[str, tuple[float, float]]:
     }
 
 
-def _standing_q(ik: LegIK, params: WalkParams) -> np.ndarray:
-    """Leg joint angles of the engine's standing pose of `params` (IK from the seed)."""
-    idle = WalkEngine(params).update(_CONTROL_DT, (0.0, 0.0, 0.0), stop=True)
-    ik.reset()
-    return ik.solve(*idle.trunk_to_soles()).q
-
-
 def _com_offset(robot: Robot, model: mujoco.MjModel, q: np.ndarray) -> np.ndarray:
     """(x, y) [m] of the centre of mass from the middle of the soles, in the left sole frame."""
     data = mujoco.MjData(model)
@@ -222,7 +212,7 @@ def _com_offset(robot: Robot, model: mujoco.MjModel, q: np.ndarray) -> np.ndarra
         data.qpos[model.joint(name).qposadr[0]] = angle
     mujoco.mj_kinematics(model, data)
     mujoco.mj_comPos(model, data)
-    soles = [model.site(robot.sole_sites[s]).id for s in _SIDES]
+    soles = [model.site(robot.sole_sites[s]).id for s in SIDES]
     middle = data.site_xpos[soles].mean(axis=0)
     sole_to_world = data.site_xmat[soles[0]].reshape(3, 3)
     return (sole_to_world.T @ (data.subtree_com[0] - middle))[:2]
@@ -254,12 +244,12 @@ def derive_default_params(robot: Robot) -> tuple[WalkParams, dict[str, float], f
     )
     model = robot.make_spec().compile()
     for _ in range(BALANCE_ITERATIONS):
-        q = _standing_q(reach.ik, params)
+        q = standing_leg_angles(reach.ik, params, control_dt=_CONTROL_DT, max_solves=1)
         dx, dy = _com_offset(robot, model, q)
         params = params.replace(
             trunk_x_offset=params.trunk_x_offset - dx, trunk_y_offset=params.trunk_y_offset - dy
         )
-    q = _standing_q(reach.ik, params)
+    q = standing_leg_angles(reach.ik, params, control_dt=_CONTROL_DT, max_solves=1)
     names = robot.leg_joints["left"] + robot.leg_joints["right"]
     seed = {name: float(angle) for name, angle in zip(names, q, strict=True)}
     return params, seed, params.trunk_height

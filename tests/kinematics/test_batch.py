@@ -1,5 +1,6 @@
-"""`LegIK.solve_batch` on real robots: its numpy kinematics against MuJoCo's, and its solutions
-against the sequential Newton solve of the same targets, tick by tick."""
+"""`LegIK.solve_batch` (`qwalk.kinematics.batch`) on real robots: its numpy kinematics against
+MuJoCo's, and its solutions against the sequential Newton solve of the same targets, tick by
+tick."""
 
 from __future__ import annotations
 
@@ -9,10 +10,10 @@ import pytest
 
 from _robots import ROBOTS
 from qwalk.errors import ParameterError
-from qwalk.gait.engine import WalkEngine
+from qwalk.gait import WalkEngine
+from qwalk.kinematics import BatchIKResult, IKResult, LegIK
 from qwalk.kinematics.chain import chain_forward, chain_jacobian, rotation_vectors
-from qwalk.kinematics.ik import BatchIKResult, IKResult, LegIK
-from qwalk.robots.robot import Robot, load_robot
+from qwalk.robots import Robot, load_robot
 
 CONTROL_DT = 0.008  # [s] one control tick at 125 Hz
 WALK_COMMAND = (0.2, 0.05, 0.3)  # (vx [m/s], vy [m/s], wz [rad/s])
@@ -56,7 +57,7 @@ def _sequential(ik: LegIK, left: np.ndarray, right: np.ndarray) -> list[IKResult
 
 
 def _random_angles(ik: LegIK, ticks: int, spread: float) -> np.ndarray:
-    seed = ik._seed[ik._qpos_adr]
+    seed = ik.legs.seed[ik.legs.qpos_adr]
     return seed + np.random.default_rng(2).uniform(-spread, spread, (ticks, seed.size))
 
 
@@ -65,9 +66,9 @@ def _mujoco_soles(ik: LegIK, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     data = mujoco.MjData(ik.model)
     poses = np.zeros((len(q), 2, 4, 4))
     for tick, angles in enumerate(q):
-        data.qpos[ik._qpos_adr] = angles
+        data.qpos[ik.legs.qpos_adr] = angles
         mujoco.mj_kinematics(ik.model, data)
-        for leg, site in enumerate(ik._site_ids):
+        for leg, site in enumerate(ik.legs.site_ids):
             poses[tick, leg, :3, :3] = data.site_xmat[site].reshape(3, 3)
             poses[tick, leg, :3, 3] = data.site_xpos[site]
             poses[tick, leg, 3, 3] = 1.0
@@ -94,13 +95,14 @@ def test_batched_kinematics_equal_mujoco(name: str) -> None:
     for batched, reference in zip(ik.sole_poses_batch(q), _mujoco_soles(ik, q), strict=True):
         np.testing.assert_allclose(batched, reference, rtol=0.0, atol=FK_TOL)
     # The Jacobian the batch steps with equals MuJoCo's site Jacobian (`sole_jacobian`).
-    jacobian = chain_jacobian(ik._chain, chain_forward(ik._chain, ik._chain_angles(q)))
-    size = ik._chain.size
+    batch = ik._batch
+    jacobian = chain_jacobian(batch.chain, chain_forward(batch.chain, batch.chain_angles(q)))
+    size = batch.chain.size
     for tick in range(len(q)):
         chain = np.zeros((12, 2 * size))
         chain[:6, :size], chain[6:, size:] = jacobian[:, :, 0, tick], jacobian[:, :, 1, tick]
         np.testing.assert_allclose(
-            chain[:, ik._leg_from_chain], ik.sole_jacobian(q[tick]), rtol=0.0, atol=FK_TOL
+            chain[:, batch.leg_from_chain], ik.sole_jacobian(q[tick]), rtol=0.0, atol=FK_TOL
         )
 
 
@@ -148,7 +150,7 @@ def test_nao_coupled_joints_agree_with_the_sequential_solve(nao: Robot) -> None:
 
 def test_unreachable_ticks_report_their_error(robot: Robot) -> None:
     ik = LegIK(robot, method="newton")
-    stance = ik.sole_poses_batch(ik._seed[ik._qpos_adr][None])
+    stance = ik.sole_poses_batch(ik.legs.seed[ik.legs.qpos_adr][None])
     left, right = (np.repeat(pose, 20, axis=0) for pose in stance)
     unreachable = [3, 8]  # an interpolated tick and a keyframe
     left[unreachable, 2, 3] -= 1.0  # [m] the sole 1 m further below the trunk
@@ -158,7 +160,7 @@ def test_unreachable_ticks_report_their_error(robot: Robot) -> None:
     assert (result.iterations[unreachable] == ik.iterations).all()
     reachable = np.setdiff1d(np.arange(20), unreachable)
     assert result.position_error[reachable].max() <= ik.position_tolerance
-    lower, upper = ik._q_min[ik._qpos_adr], ik._q_max[ik._qpos_adr]
+    lower, upper = ik.legs.q_min[ik.legs.qpos_adr], ik.legs.q_max[ik.legs.qpos_adr]
     assert (result.q >= lower - LIMIT_SLACK).all() and (result.q <= upper + LIMIT_SLACK).all()
     errors = _errors(ik, result.q, (left, right))
     np.testing.assert_allclose(errors[0], result.position_error, rtol=0.0, atol=1e-12)

@@ -1,0 +1,47 @@
+"""A small Optuna study of the walk parameters, then its best trial exported as YAML.
+
+    python examples/study_export.py [OUT.yaml] [--trials 4] [--robot wolfgang]
+
+The study lives in SQLite in a temporary folder; the same steps as ``qwalk optimize`` and
+``qwalk export``, through qwalk's Python API. Load the result with ``qwalk.WalkParams.from_yaml``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+from pathlib import Path
+
+import qwalk
+from qwalk.optimize import StudyConfig, best_trial, create_study, optimize, trial_params
+
+
+def main() -> None:
+    # Optuna's workers are spawned processes that re-import this file: hence main() and the guard.
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("out", nargs="?", default="best.yaml", help="the parameter file to write")
+    parser.add_argument("--robot", default="wolfgang", help="a built-in name or a URDF/MJCF path")
+    parser.add_argument("--trials", type=int, default=4, help="trials of the study")
+    args = parser.parse_args()
+
+    robot = qwalk.load_robot(args.robot)
+    with tempfile.TemporaryDirectory() as folder:
+        config = StudyConfig(
+            robot=args.robot,
+            sampler="mmotpe",  # multivariate multi-objective TPE: the paper's first stage
+            storage=f"sqlite:///{Path(folder) / 'study.db'}",
+            trials=args.trials,
+            protocol="fast",  # the short ladder of commanded speeds, as in `qwalk optimize`
+            enqueue=(robot.default_params,),  # try the hand-tuned walk first
+        )
+        # Worker processes (config.jobs, 1 here) evaluate trials and share the study through SQLite.
+        progress = optimize(config).progress
+        trial = best_trial(create_study(config))  # the Pareto trial with the best scalarization
+        trial_params(trial, robot).to_yaml(args.out)
+
+    print(f"{progress.complete} trials, best f = {progress.best_scalarized:.3f}")
+    print(f"wrote {args.out}: trial {trial.number}")
+
+
+if __name__ == "__main__":
+    main()

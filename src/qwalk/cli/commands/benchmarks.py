@@ -1,0 +1,116 @@
+"""Subcommands that measure: ``bench`` (performance, baselines, push recovery) and ``tune-pid``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+import qwalk.cli.options as options
+
+
+def register_bench(commands: options.Commands) -> None:
+    bench = commands.add_parser("bench", help="performance figures")
+    options.add_robot(bench)
+    bench.add_argument(
+        "--section", action="append", help="engine, loop, trial, recipe (default: all)"
+    )
+    bench.add_argument(
+        "--table", action="store_true", help="markdown table of every committed baseline"
+    )
+    bench.add_argument(
+        "--push", action="store_true", help="push recovery and rough ground, stabilizer off and on"
+    )
+    bench.add_argument("--trials", type=int, default=20, help="seeded trials per push direction")
+    bench.add_argument("--rough-trials", type=int, default=3, help="height fields (--push)")
+    options.add_stabilizer(bench)
+    options.add_json(bench)
+    bench.set_defaults(run=_run_bench)
+
+
+def _run_bench(args: argparse.Namespace) -> int:
+    if args.table:
+        from qwalk.optimize import velocity_table
+
+        print(velocity_table())
+        return 0
+    if args.push:
+        return _bench_push(args)
+    from qwalk.optimize import run_bench
+
+    report = run_bench(sections=args.section, robot=args.robot)
+    if args.json:
+        print(json.dumps(report, indent=2))
+        return 0
+    from rich.console import Console
+
+    from qwalk.cli.report import bench_table
+
+    Console().print(bench_table(report))
+    return 0
+
+
+def _bench_push(args: argparse.Namespace) -> int:
+    from rich.console import Console
+
+    from qwalk.evaluation import (
+        push_benchmark,
+        push_table,
+        rough_ground_benchmark,
+        rough_ground_table,
+    )
+
+    config = options.stabilizer(args)
+    push = push_benchmark(args.robot, stabilizer=config, trials=args.trials, on_progress=_log)
+    rough = rough_ground_benchmark(
+        args.robot, stabilizer=config, trials=args.rough_trials, on_progress=_log
+    )
+    if args.json:
+        print(json.dumps({"push": push, "rough_ground": rough}, indent=2))
+        return 0
+    console = Console()
+    console.print(push_table(push))
+    console.print(rough_ground_table(rough))
+    return 0
+
+
+def _log(message: str) -> None:
+    """Progress of a benchmark, on stderr so that stdout holds the results only."""
+    print(message, file=sys.stderr)
+
+
+def register_tune_pid(commands: options.Commands) -> None:
+    tune = commands.add_parser("tune-pid", help="grid-search the stabilizer's PID gains by pushes")
+    options.add_robot(tune)
+    options.add_params(tune)
+    tune.add_argument("--mode", choices=("translation", "orientation"), default="translation")
+    tune.add_argument("--p", nargs="+", type=float, help="P gains to try (default: per mode)")
+    tune.add_argument("--d", nargs="+", type=float, help="D gains to try (default: per mode)")
+    tune.add_argument("--trials", type=int, default=3)
+    tune.add_argument("--seed", type=int, default=100)
+    tune.add_argument("--out", help="write the tuned stabilizer config (YAML) here")
+    options.add_stabilizer(tune)
+    options.add_json(tune)
+    tune.set_defaults(run=_run_tune_pid)
+
+
+def _run_tune_pid(args: argparse.Namespace) -> int:
+    from qwalk.control import StabilizerConfig
+    from qwalk.evaluation import tune_pid
+
+    robot, params = options.load_params(args.robot, args.params)
+    result = tune_pid(
+        robot,
+        params=params,
+        base=options.stabilizer(args),
+        mode=args.mode,
+        p_values=args.p,
+        d_values=args.d,
+        trials=args.trials,
+        seed=args.seed,
+        on_progress=_log,
+    )
+    if args.out:
+        StabilizerConfig.from_dict(result["config"]).to_yaml(args.out)
+    print(json.dumps(result, indent=2) if args.json else f"tuned gains: {result['config']['pid']}")
+    return 0

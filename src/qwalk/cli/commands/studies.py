@@ -1,0 +1,207 @@
+"""Subcommands around Optuna studies: ``optimize``, ``export``, ``baseline``, ``guard`` and
+``compare-samplers``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import qwalk.cli.options as options
+
+
+def register_optimize(commands: options.Commands) -> None:
+    opt = commands.add_parser("optimize", help="optimize the walk parameters with Optuna")
+    options.add_robot(opt)
+    opt.add_argument(
+        "--sampler", default="recipe", help="motpe, mmotpe, tpe, mtpe, cmaes, nsga2, random, recipe"
+    )
+    opt.add_argument("--trials", type=int, default=30, help="trials to add in this run")
+    opt.add_argument("--jobs", type=int, default=1, help="worker processes")
+    opt.add_argument("--storage", help="Optuna storage URL (default sqlite:///studies/ROBOT.db)")
+    opt.add_argument("--study", help="study name (default ROBOT-SAMPLER)")
+    opt.add_argument("--seed", type=int, default=0)
+    opt.add_argument("--protocol", choices=("paper", "fast"), default="fast")
+    opt.add_argument(
+        "--enqueue",
+        action="append",
+        default=[],
+        metavar="YAML",
+        help="a parameter file to try first, or 'default' for the robot's defaults (repeatable)",
+    )
+    opt.add_argument("--recipe-multivariate", type=int, default=1000)
+    opt.add_argument("--recipe-independent", type=int, default=500)
+    opt.add_argument("--heartbeat-interval", type=float, default=10.0, help=argparse.SUPPRESS)
+    opt.add_argument("--grace-period", type=float, default=30.0, help=argparse.SUPPRESS)
+    options.add_json(opt)
+    opt.set_defaults(run=_run_optimize)
+
+
+def _run_optimize(args: argparse.Namespace) -> int:
+    from qwalk.cli.report import ProgressDisplay
+    from qwalk.optimize import create_study, optimize
+    from qwalk.robots import load_robot
+
+    config = _study_config(args)
+    # Bad robots and storages are reported before the progress bar starts.
+    load_robot(config.robot)
+    create_study(config)
+    with ProgressDisplay(config) as display:
+        outcome = optimize(config, on_progress=display.update)
+    final = outcome.progress
+    summary = {
+        "study": config.name,
+        "storage": config.storage_url,
+        "complete": final.complete,
+        "failed": final.failed,
+        "best_scalarized": final.best_scalarized,
+        "pareto_size": final.pareto_size,
+    }
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        print(
+            f"study {config.name} in {config.storage_url}: {final.complete} complete, "
+            f"{final.failed} failed, best f = {final.best_scalarized:.3f}, "
+            f"Pareto front {final.pareto_size}"
+        )
+    if outcome.lost_workers:
+        print(
+            f"qwalk: {outcome.lost_workers} worker(s) ended abnormally; their trials are failed",
+            file=sys.stderr,
+        )
+        return options.EXIT_RUN_FAILED
+    return 0
+
+
+def _study_config(args: argparse.Namespace):  # type: ignore[no-untyped-def]
+    from qwalk.optimize import StudyConfig
+
+    return StudyConfig(
+        robot=args.robot,
+        sampler=args.sampler,
+        storage=args.storage or "",
+        study_name=args.study or "",
+        trials=args.trials,
+        jobs=args.jobs,
+        seed=args.seed,
+        protocol=args.protocol,
+        recipe_multivariate=args.recipe_multivariate,
+        recipe_independent=args.recipe_independent,
+        heartbeat_interval=args.heartbeat_interval,
+        grace_period=args.grace_period,
+        enqueue=tuple(_enqueued(args.robot, path) for path in args.enqueue),
+    )
+
+
+def _enqueued(robot_name: str, path: str):  # type: ignore[no-untyped-def]
+    """A parameter set to try first: a YAML file, or ``default`` for the robot's defaults."""
+    from qwalk.gait import WalkParams
+    from qwalk.robots import load_robot
+
+    if path == "default":
+        return load_robot(robot_name).default_params
+    return WalkParams.from_yaml(path)
+
+
+def register_export(commands: options.Commands) -> None:
+    export = commands.add_parser("export", help="write the best trial of a study as parameters")
+    options.add_robot(export)
+    export.add_argument("--study", help="study name (default ROBOT-recipe)")
+    export.add_argument("--storage", help="Optuna storage URL (default sqlite:///studies/ROBOT.db)")
+    export.add_argument("--out", default="best.yaml")
+    export.add_argument("--format", choices=("qwalk", "bitbots"), default="qwalk")
+    export.set_defaults(run=_run_export)
+
+
+def _run_export(args: argparse.Namespace) -> int:
+    from qwalk.cli.export import write_bitbots_yaml
+    from qwalk.optimize import best_trial, load_existing_study, trial_params, trial_scalarized
+    from qwalk.robots import load_robot
+
+    storage = args.storage or f"sqlite:///studies/{Path(args.robot).stem}.db"
+    study = load_existing_study(args.study or f"{Path(args.robot).stem}-recipe", storage)
+    trial = best_trial(study)
+    robot = load_robot(study.user_attrs.get("robot", args.robot))
+    params = trial_params(trial, robot)
+    out = Path(args.out)
+    if args.format == "bitbots":
+        write_bitbots_yaml(params, out)
+    else:
+        params.to_yaml(out)
+    print(f"wrote {out}: trial {trial.number}, f = {trial_scalarized(trial):.3f}")
+    return 0
+
+
+def register_baseline(commands: options.Commands) -> None:
+    baseline = commands.add_parser("baseline", help="write studies/ROBOT/ from a finished study")
+    options.add_robot(baseline)
+    baseline.add_argument("--study", help="study name (default ROBOT-recipe)")
+    baseline.add_argument("--storage", help="default journal:///studies/ROBOT/recipe.log")
+    baseline.add_argument("--out", help="folder (default studies/ROBOT)")
+    baseline.set_defaults(run=_run_baseline)
+
+
+def _run_baseline(args: argparse.Namespace) -> int:
+    from qwalk.optimize import write_baseline
+
+    storage = args.storage or f"journal:///studies/{args.robot}/recipe.log"
+    out = Path(args.out or f"studies/{args.robot}")
+    summary = write_baseline(args.robot, args.study or f"{args.robot}-recipe", storage, out)
+    print(f"wrote {out}: trial {summary.best_trial}, speeds {summary.max_speeds}")
+    return 0
+
+
+def register_compare_samplers(commands: options.Commands) -> None:
+    compare = commands.add_parser(
+        "compare-samplers", help="the paper's Table 1: best f per sampler at a fixed budget"
+    )
+    options.add_robot(compare)
+    compare.add_argument("--folder", default="studies/wolfgang/samplers")
+    compare.add_argument("--jobs", type=int, default=2)
+    compare.add_argument(
+        "--trials", type=int, help="one budget for every sampler (default: the paper's)"
+    )
+    compare.add_argument("--out", help="write the markdown table here too")
+    compare.set_defaults(run=_run_compare_samplers)
+
+
+def _run_compare_samplers(args: argparse.Namespace) -> int:
+    from qwalk.optimize import SAMPLER_COMPARISON, compare_samplers
+
+    runs = SAMPLER_COMPARISON
+    if args.trials:
+        runs = tuple((sampler, args.trials) for sampler, _ in dict(SAMPLER_COMPARISON).items())
+    table = compare_samplers(args.robot, Path(args.folder), runs=runs, jobs=args.jobs)
+    if args.out:
+        Path(args.out).write_text(table + "\n")
+    print(table)
+    return 0
+
+
+def register_guard(commands: options.Commands) -> None:
+    check = commands.add_parser(
+        "guard", help="check the committed baselines still walk as recorded"
+    )
+    check.add_argument("--studies", default="studies", help="folder of the baselines")
+    check.set_defaults(run=_run_guard)
+
+
+def _run_guard(args: argparse.Namespace) -> int:
+    from qwalk.optimize import GUARD_RATIO, committed_baselines, guard
+
+    failed = 0
+    for folder in committed_baselines(Path(args.studies)):
+        for result in guard(folder):
+            verdict = "ok" if result.passed else "FAIL"
+            failed += not result.passed
+            print(
+                f"{verdict:4} {result.robot:10} {result.direction:9} "
+                f"{result.achieved:.3f} of recorded {result.recorded:.3f} "
+                f"(needs {GUARD_RATIO:.0%})"
+            )
+    if failed:
+        print(f"qwalk: {failed} direction(s) below their recorded baseline", file=sys.stderr)
+        return options.EXIT_RUN_FAILED
+    return 0

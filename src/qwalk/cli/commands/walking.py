@@ -1,0 +1,158 @@
+"""Subcommands that walk one robot: ``robots``, ``plot``, ``walk`` and ``evaluate``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import qwalk.cli.options as options
+
+
+def register_robots(commands: options.Commands) -> None:
+    robots = commands.add_parser("robots", help="list the built-in robots")
+    options.add_json(robots)
+    robots.set_defaults(run=_run_robots)
+
+
+def _run_robots(args: argparse.Namespace) -> int:
+    rows = _robot_rows()
+    if args.json:
+        print(json.dumps(rows, indent=2))
+        return 0
+    from rich.console import Console
+
+    Console().print(_robot_table(rows))
+    return 0
+
+
+def _robot_rows() -> list[dict]:
+    """One row per built-in robot: its figures, or the error that keeps it from loading."""
+    from qwalk.errors import RobotError
+    from qwalk.robots import list_robots, load_robot
+
+    rows = []
+    for name in list_robots():
+        try:
+            robot = load_robot(name)
+        except RobotError as error:
+            rows.append({"name": name, "error": str(error)})
+            continue
+        model = robot.make_model()
+        rows.append(
+            {
+                "name": name,
+                "team": robot.team,
+                "height": robot.height,
+                "mass": float(model.body_subtreemass[1]),
+                "dof": int(model.nu),
+                "source": robot.source,
+            }
+        )
+    return rows
+
+
+def _robot_table(rows: list[dict]):  # type: ignore[no-untyped-def]
+    from rich.table import Table
+
+    table = Table(title="qwalk robots")
+    for column in ("name", "team", "height/m", "mass/kg", "DoF"):
+        table.add_column(column, no_wrap=True)
+    table.add_column(
+        "source (--json for all of it)", no_wrap=True, overflow="ellipsis", max_width=60
+    )
+    for row in rows:
+        if "error" in row:
+            table.add_row(row["name"], f"[red]{row['error']}[/red]", "", "", "", "")
+        else:
+            table.add_row(
+                row["name"],
+                row["team"],
+                f"{row['height']:.2f}",
+                f"{row['mass']:.2f}",
+                str(row["dof"]),
+                row["source"],
+            )
+    return table
+
+
+def register_plot(commands: options.Commands) -> None:
+    plot = commands.add_parser("plot", help="plot the 12 spline trajectories and the phase")
+    options.add_robot(plot)
+    options.add_params(plot)
+    options.add_cmd(plot)
+    plot.add_argument("--seconds", type=float, default=3.0)
+    plot.add_argument("--out", default="trajectory.png")
+    plot.set_defaults(run=_run_plot)
+
+
+def _run_plot(args: argparse.Namespace) -> int:
+    from qwalk.cli.plot import plot_trajectories
+
+    _, params = options.load_params(args.robot, args.params)
+    out = plot_trajectories(params, tuple(args.cmd), args.seconds, Path(args.out))
+    print(f"wrote {out}")
+    return 0
+
+
+def register_walk(commands: options.Commands) -> None:
+    walk = commands.add_parser("walk", help="walk in MuJoCo and report distance and speed")
+    options.add_robot(walk)
+    options.add_params(walk)
+    options.add_cmd(walk)
+    walk.add_argument("--seconds", type=float, default=10.0)
+    walk.add_argument("--video", help="write an MP4 of the walk here")
+    walk.add_argument("--seed", type=int, default=0)
+    options.add_stabilizer(walk)
+    options.add_json(walk)
+    walk.set_defaults(run=_run_walk)
+
+
+def _run_walk(args: argparse.Namespace) -> int:
+    from qwalk.evaluation import run_walk
+
+    robot, params = options.load_params(args.robot, args.params)
+    report = run_walk(
+        robot,
+        params,
+        tuple(args.cmd),
+        args.seconds,
+        video=args.video,
+        seed=args.seed,
+        stabilizer=options.stabilizer(args),
+    )
+    if args.json:
+        print(json.dumps(report.to_dict(), indent=2))
+        return 0
+    print(report.summary())
+    return 0
+
+
+def register_evaluate(commands: options.Commands) -> None:
+    evaluate = commands.add_parser(
+        "evaluate", help="run the paper's trial protocol on a parameter set"
+    )
+    options.add_robot(evaluate)
+    options.add_params(evaluate)
+    evaluate.add_argument("--protocol", choices=("paper", "fast"), default="paper")
+    evaluate.add_argument("--seed", type=int, default=0)
+    options.add_stabilizer(evaluate)
+    options.add_json(evaluate)
+    evaluate.set_defaults(run=_run_evaluate)
+
+
+def _run_evaluate(args: argparse.Namespace) -> int:
+    from qwalk.cli.report import evaluation_table
+    from qwalk.evaluation import evaluate
+
+    robot, params = options.load_params(args.robot, args.params)
+    result = evaluate(
+        robot, params, protocol=args.protocol, seed=args.seed, stabilizer=options.stabilizer(args)
+    )
+    if args.json:
+        print(json.dumps(result.to_dict(), indent=2))
+        return 0
+    from rich.console import Console
+
+    Console().print(evaluation_table(robot, result))
+    return 0

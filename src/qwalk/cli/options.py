@@ -1,0 +1,65 @@
+"""Flags that several subcommands share, what they turn into, and the exit statuses."""
+
+from __future__ import annotations
+
+import argparse
+
+EXIT_RUN_FAILED = 1
+EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
+
+Commands = argparse._SubParsersAction  # type: ignore[type-arg]
+"""What ``add_subparsers`` returns: each subcommand module adds its parser to it."""
+
+
+def add_robot(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--robot",
+        default="wolfgang",
+        help="built-in robot name or path to a robot (default wolfgang)",
+    )
+
+
+def add_json(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--json", action="store_true", help="print the figures as JSON")
+
+
+def add_params(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--params", help="WalkParams YAML (default: the robot's defaults)")
+
+
+def add_cmd(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--cmd", nargs=3, type=float, default=[0.2, 0.0, 0.0], metavar=("VX", "VY", "WZ")
+    )
+
+
+def add_stabilizer(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--stabilizer", metavar="YAML", help="stabilizer config (default: open loop)"
+    )
+    parser.add_argument(
+        "--stabilizer-set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="change one stabilizer setting, e.g. pid.mode=orientation (repeatable)",
+    )
+
+
+def stabilizer(args: argparse.Namespace):  # type: ignore[no-untyped-def]
+    """The stabilizer config of ``--stabilizer`` and ``--stabilizer-set`` (None: open loop)."""
+    from qwalk.control import stabilizer_config
+
+    return stabilizer_config(args.stabilizer, args.stabilizer_set)
+
+
+def load_params(robot_name: str, params_path: str | None):  # type: ignore[no-untyped-def]
+    """The robot and its parameters: ``params_path`` if given, else the robot's defaults."""
+    from qwalk.gait import WalkParams
+    from qwalk.robots import load_robot
+
+    robot = load_robot(robot_name)
+    if params_path is None:
+        return robot, robot.default_params
+    return robot, WalkParams.from_yaml(params_path)

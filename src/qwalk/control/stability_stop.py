@@ -1,0 +1,106 @@
+"""Stability stop: the walk pauses in double support when the trunk tips or turns too fast."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+from qwalk.control.checks import check_flag, check_number
+from qwalk.control.fused import asin_clamped
+from qwalk.gait import WalkState
+
+if TYPE_CHECKING:
+    from collections.abc import Mapping
+
+    import numpy as np
+
+    from qwalk.gait import WalkEngine, WalkOutput
+
+__all__ = ["StabilityStop", "StabilityStopConfig"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class StabilityStopConfig:
+    """Pause the walk in double support when the trunk tips or turns too fast.
+
+    **Use it without the feed-forward and the mid-step replan.** With both on (the
+    defaults), the walk's restart from a pause after a 2 N·s push from behind tips Wolfgang
+    again within 0.1 s (roll rate 2.6 rad/s, pitch 0.2 rad off its goal), the stop pauses once
+    more, and the walk may not get going again within seconds; with
+    ``feedforward.active: false`` and ``footstep.replan: false`` it restarts cleanly. The
+    cause is not found yet.
+
+    Attributes:
+        active: default off, as in every shipped configuration of the reference. On Wolfgang
+            in MuJoCo (with the default PID and phase reset, 5 trials) it raises the survived
+            push from the front from 2.2 to 2.9 N·s but lowers it from the back from 2.2 to
+            2.0 N·s: a robot pushed forward needs to keep stepping, and standing still in
+            double support does not catch it.
+        roll_limit: |roll| of the IMU (RPY) [rad]; default 0.4 (reference).
+        pitch_limit: |pitch − goal pitch| [rad]; default 0.19 (reference).
+        roll_rate_limit: |ω_x| of the gyro [rad/s]; default 5.7 (reference; a normal Wolfgang
+            walk reaches 1.2).
+        pitch_rate_limit: |ω_y| of the gyro [rad/s]; default 1.3 (reference; a normal walk
+            reaches 0.5, 0.53 with the default feed-forward).
+        pause_duration: how long the pause lasts [s]; set into the engine's ``WalkParams`` when
+            a pause is requested. Default 1.0: enough for the trunk to settle after a push
+            (about 0.5 s in simulation) without standing for the reference's 3 s.
+    """
+
+    active: bool = False
+    roll_limit: float = 0.4
+    pitch_limit: float = 0.19
+    roll_rate_limit: float = 5.7
+    pitch_rate_limit: float = 1.3
+    pause_duration: float = 1.0
+
+    def __post_init__(self) -> None:
+        check_flag(self, "active")
+        for name in ("roll_limit", "pitch_limit", "roll_rate_limit", "pitch_rate_limit"):
+            check_number(self, name, lo=0.0)
+        check_number(self, "pause_duration", lo=0.0, hi=60.0)
+
+
+class StabilityStop:
+    """The stabilizer's stability stop: call :meth:`update` once per tick.
+
+    Args:
+        config: the limits and the pause (:class:`StabilityStopConfig`).
+
+    Attributes:
+        pauses: number of ticks since :meth:`reset` on which a pause was requested.
+    """
+
+    def __init__(self, config: StabilityStopConfig) -> None:
+        self.config = config
+        self.reset()
+
+    def reset(self) -> None:
+        """Back to the start: the counter zeroed."""
+        self.pauses = 0
+
+    def update(
+        self, engine: WalkEngine, output: WalkOutput, observation: Mapping[str, np.ndarray]
+    ) -> None:
+        """Request a pause (:meth:`~qwalk.gait.engine.WalkEngine.request_pause`, effective from
+        the next update) when the IMU's roll, pitch or rates are past their limits."""
+        stop = self.config
+        if not stop.active or output.state not in (WalkState.WALKING, WalkState.PAUSED):
+            return
+        w, x, y, z = (float(c) for c in observation["imu_quat"])
+        roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+        pitch = asin_clamped(2.0 * (w * y - z * x))
+        gyro = observation["gyro"]
+        unstable = (
+            abs(roll) > stop.roll_limit
+            or abs(pitch - output.trunk_xyzrpy[4]) > stop.pitch_limit
+            or abs(float(gyro[0])) > stop.roll_rate_limit
+            or abs(float(gyro[1])) > stop.pitch_rate_limit
+        )
+        if not unstable:
+            return
+        if engine.params.pause_duration != stop.pause_duration:
+            engine.params = engine.params.replace(pause_duration=stop.pause_duration)
+        engine.request_pause()
+        self.pauses += 1

@@ -1,0 +1,133 @@
+"""The trajectories of one half step: trunk and flying-foot pose splines in its support frame.
+
+A half step holds (IDLE, PAUSED), returns to standing (STOP_MOVEMENT) or steps (the other
+states, built from :func:`~qwalk.gait.knots.step_knots`); times run from its start.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from qwalk.gait.footsteps import footstep, step_orders
+from qwalk.gait.knots import StepPlan, join, put_down_time, standing, step_knots
+from qwalk.gait.output import WalkOutput, WalkPlan, WalkState
+from qwalk.gait.params import WalkParams
+from qwalk.gait.splines import PoseSpline, State6
+from qwalk.geometry import pose_matrix
+
+__all__ = ["HalfStep", "plan_poses"]
+
+
+@dataclass(frozen=True, kw_only=True, slots=True)
+class HalfStep:
+    """The trajectories of one half step.
+
+    Attributes:
+        trunk: the trunk's pose spline, support frame.
+        foot: the flying sole's pose spline, support frame.
+        ds_end: end of the double support [s]; infinite when both feet stay down.
+        plan: what a stepping half step was built from (None for the others).
+    """
+
+    trunk: PoseSpline
+    foot: PoseSpline
+    ds_end: float
+    plan: StepPlan | None = None
+
+    @classmethod
+    def hold(cls, trunk: tuple[float, ...], foot: tuple[float, ...]) -> HalfStep:
+        """Constant trajectories at the given poses, both feet down (IDLE, PAUSED)."""
+        return cls(
+            trunk=PoseSpline.from_knots([[(0.0, v)] for v in trunk]),
+            foot=PoseSpline.from_knots([[(0.0, v)] for v in foot]),
+            ds_end=math.inf,
+        )
+
+    @classmethod
+    def stop_movement(
+        cls, p: WalkParams, trunk_state: State6, foot_state: State6, left_support: bool
+    ) -> HalfStep:
+        """Both feet down; the foot (if displaced) and the trunk go to standing, reached at H."""
+        half = 0.5 / p.freq
+        trunk, foot = standing(p, 1.0 if left_support else -1.0)
+        return cls(
+            trunk=PoseSpline.from_knots(
+                [[(0.0, *s), (half, v)] for s, v in zip(trunk_state, trunk, strict=True)]
+            ),
+            foot=PoseSpline.from_knots(
+                [[(0.0, *s), (half, v)] for s, v in zip(foot_state, foot, strict=True)]
+            ),
+            ds_end=math.inf,
+        )
+
+    @classmethod
+    def step(cls, plan: StepPlan, cmd: tuple[float, float, float]) -> HalfStep:
+        """The trajectories of a stepping half step towards the footstep of the command."""
+        p, state = plan.params, plan.state
+        in_place = state is WalkState.START_MOVEMENT or state is WalkState.STOP_STEP
+        step = (0.0, 0.0, 0.0) if in_place else step_orders(p, cmd)
+        foot, trunk = step_knots(plan, footstep(p, step, plan.left_support))
+        ds = p.double_support_ratio * 0.5 / p.freq
+        return cls(
+            trunk=PoseSpline.from_knots(trunk),
+            foot=PoseSpline.from_knots(foot),
+            ds_end=math.inf if state is WalkState.START_MOVEMENT else ds,
+            plan=plan,
+        )
+
+    def replanned(self, t: float, cmd: tuple[float, float, float]) -> HalfStep | None:
+        """This stepping half step built again towards the footstep of ``cmd`` and joined to
+        the current trajectories at time ``t`` [s] (their position, velocity and acceleration).
+
+        None (nothing to replan) before the end of the double support, from the put-down time on,
+        or when the half step is not a stepping one.
+        """
+        plan = self.plan
+        if plan is None or t < self.ds_end:
+            return None
+        p = plan.params
+        if t >= put_down_time(p, self.ds_end):
+            return None
+        step = step_orders(p, cmd)
+        foot, trunk = step_knots(plan, footstep(p, step, plan.left_support))
+        return HalfStep(
+            trunk=join(trunk, t, self.trunk.state(t)),
+            foot=join(foot, t, self.foot.state(t)),
+            ds_end=self.ds_end,
+            plan=plan,
+        )
+
+    def output(self, state: WalkState, phase: float, t: float, left_support: bool) -> WalkOutput:
+        """The output at walk ``phase`` and trajectory time ``t`` [s]."""
+        trunk = self.trunk.pose(t)
+        foot = self.foot.pose(t)
+        return WalkOutput(
+            state=state,
+            phase=phase,
+            half_step_time=t,
+            left_support=left_support,
+            double_support=t < self.ds_end,
+            support_to_trunk=pose_matrix(*trunk),
+            support_to_flying=pose_matrix(*foot),
+            trunk_xyzrpy=trunk,
+            flying_xyzrpy=foot,
+        )
+
+
+def plan_poses(
+    segments: list[tuple[int, HalfStep]], times: np.ndarray, left_support: np.ndarray
+) -> WalkPlan:
+    """The poses of ticks at trajectory ``times`` [s], evaluated in bulk per half step.
+
+    ``segments`` lists each half step with its first tick, in tick order.
+    """
+    n = len(times)
+    trunk, foot = np.empty((n, 6)), np.empty((n, 6))
+    bounds = [start for start, _ in segments[1:]] + [n]
+    for (start, half_step), end in zip(segments, bounds, strict=True):
+        trunk[start:end] = half_step.trunk(times[start:end])
+        foot[start:end] = half_step.foot(times[start:end])
+    return WalkPlan(trunk_xyzrpy=trunk, flying_xyzrpy=foot, left_support=left_support)

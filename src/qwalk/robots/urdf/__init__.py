@@ -1,0 +1,57 @@
+"""URDF import: ``load_robot("path/to/robot.urdf")`` for a robot of your own.
+
+The URDF is parsed with `yourdfpy` and turned into a MuJoCo model with :class:`mujoco.MjSpec`:
+
+- one body per link (link names kept), the trunk as the free-floating root; a link fixed to its
+  parent is a body without joint, and its mass is lumped into the moving body it is fixed to;
+- hinge / slide joints with the URDF axes and limits; ``mimic`` joints outside the legs follow
+  their leader through an equality constraint;
+- a position servo per moving joint: ``kp = effort / SERVO_SATURATION_ERROR``, force limit
+  ``effort``, joint damping ``effort / velocity`` (the back-EMF that caps the speed of a saturated
+  servo at the URDF velocity limit), armature ``ARMATURE_PER_TORQUE * effort``; all overridable;
+- primitive collisions: URDF boxes, cylinders and spheres as they are; a mesh collision becomes
+  the box of the mesh's bounds if the file exists, else capsules from the link origin to its child
+  joints; each foot gets a box sole (its boxes as they are, or one box around its geometry).
+
+The legs are found at q = 0: the feet are the leaf links lowest above the ground (within
+:data:`GROUND_TOLERANCE`), each at the end of a chain of at least :data:`MIN_LEG_JOINTS` moving
+joints from the trunk; the one at +y is the left leg. The sole site is put at the centre of the
+bottom face of the foot's box, x forward and z up; the IMU site at the origin of a link fixed to
+the trunk whose name contains ``imu``, else at the trunk origin. The sensors, sites and collision
+groups are then added by the generic steps of :mod:`qwalk.robots.build`.
+
+Default walk parameters and the robot-specific search ranges come from the kinematics
+(:mod:`qwalk.robots.derive`). Where detection fails or a figure needs changing, a small YAML beside
+the URDF (``robot.urdf.yaml`` or ``robot.qwalk.yaml`` for ``robot.urdf``) overrides it::
+
+    trunk: torso                         # a link fixed to the root (default: the root link)
+    soles: {left: l_foot, right: r_foot} # the foot links (or name the legs' joints: legs:)
+    imu: imu_link
+    team: My Team
+    height: 0.62                         # [m]
+    arm_pose: {l_shoulder_roll: 1.2, r_shoulder_roll: -1.2}
+    kp: 30.0                             # or {joint: kp}; also damping:, armature:
+    default_params: {freq: 2.2}
+    search_space: {foot_rise: [0.03, 0.08]}
+
+The pipeline is :func:`load_urdf_robot` (:mod:`.loader`); its steps are the modules ``tree``
+(parse, check), ``collisions``, ``legs`` (detect legs and feet), ``spec`` (build), and
+``overrides``.
+"""
+
+from __future__ import annotations
+
+from qwalk.robots.urdf.legs import GROUND_TOLERANCE, MIN_LEG_JOINTS
+from qwalk.robots.urdf.loader import load_urdf_robot
+from qwalk.robots.urdf.overrides import OVERRIDE_KEYS, override_path
+from qwalk.robots.urdf.spec import ARMATURE_PER_TORQUE, SERVO_SATURATION_ERROR
+
+__all__ = [
+    "ARMATURE_PER_TORQUE",
+    "GROUND_TOLERANCE",
+    "MIN_LEG_JOINTS",
+    "OVERRIDE_KEYS",
+    "SERVO_SATURATION_ERROR",
+    "load_urdf_robot",
+    "override_path",
+]

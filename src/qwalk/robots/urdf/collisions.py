@@ -1,0 +1,93 @@
+"""Collision geometry of the links: URDF boxes, cylinders and spheres as they are; a mesh becomes
+the box of the mesh's bounds if the file exists, else capsules from the link origin to its child
+joints."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import trimesh
+import yourdfpy
+
+from qwalk.geometry import rotation_z_to
+from qwalk.robots.urdf.shapes import GEOM, Geom, box_corners, rotation_quat, vec
+from qwalk.robots.urdf.tree import Node
+
+__all__ = ["CAPSULE_RADIUS_RATIO", "MIN_CAPSULE_RADIUS", "collision_geoms"]
+
+CAPSULE_RADIUS_RATIO = 0.1
+"""Radius of a capsule that stands in for a missing mesh, per length of the capsule."""
+MIN_CAPSULE_RADIUS = 0.005
+"""[m] Smallest radius of such a capsule."""
+
+
+def collision_geoms(path: Path, nodes: list[Node], index: int) -> list[Geom]:
+    """The primitive geoms of a link (in its own frame), meshes replaced by boxes or capsules."""
+    node = nodes[index]
+    link = node.link
+    geoms: list[Geom] = []
+    for number, collision in enumerate(link.collisions):
+        origin = np.array(collision.origin if collision.origin is not None else np.eye(4), float)
+        name = f"{link.name}_collision_{number}"
+        pos, quat = vec(origin[:3, 3]), rotation_quat(origin[:3, :3])
+        geometry = collision.geometry
+        if geometry.box is not None:
+            size = tuple(float(s) / 2.0 for s in geometry.box.size)
+            geoms.append(Geom(name=name, type=GEOM.mjGEOM_BOX, size=size, pos=pos, quat=quat))
+        elif geometry.cylinder is not None:
+            size = (float(geometry.cylinder.radius), float(geometry.cylinder.length) / 2.0)
+            geoms.append(Geom(name=name, type=GEOM.mjGEOM_CYLINDER, size=size, pos=pos, quat=quat))
+        elif geometry.sphere is not None:
+            size = (float(geometry.sphere.radius),)
+            geoms.append(Geom(name=name, type=GEOM.mjGEOM_SPHERE, size=size, pos=pos, quat=quat))
+        elif geometry.mesh is not None:
+            box = _mesh_box(path, geometry.mesh, origin, name)
+            geoms.extend([box] if box else _child_capsules(nodes, index, name))
+    return geoms
+
+
+def _mesh_box(path: Path, mesh: Any, origin: np.ndarray, name: str) -> Geom | None:
+    """The box of a mesh's bounds in the link frame, or None if the file cannot be found."""
+    filename = Path(yourdfpy.filename_handler_magic(mesh.filename, dir=str(path.parent)))
+    if not filename.is_file():
+        return None
+    try:
+        loaded = trimesh.load(str(filename), force="mesh")
+    except (ValueError, OSError):
+        return None
+    if loaded.is_empty:
+        return None
+    scale = np.ones(3) if mesh.scale is None else np.broadcast_to(np.asarray(mesh.scale), 3)
+    low, high = loaded.bounds * scale
+    corners = box_corners((high - low) / 2.0) + (high + low) / 2.0
+    in_link = corners @ origin[:3, :3].T + origin[:3, 3]
+    low, high = in_link.min(axis=0), in_link.max(axis=0)
+    return Geom(
+        name=name,
+        type=GEOM.mjGEOM_BOX,
+        size=vec(np.maximum((high - low) / 2.0, MIN_CAPSULE_RADIUS)),
+        pos=vec((high + low) / 2.0),
+        quat=(1.0, 0.0, 0.0, 0.0),
+    )
+
+
+def _child_capsules(nodes: list[Node], index: int, name: str) -> list[Geom]:
+    """Capsules from the link origin to each child joint (a mesh that cannot be loaded)."""
+    capsules = []
+    for child in (n for n in nodes if n.parent == index):
+        offset = child.to_parent[:3, 3]
+        length = float(np.linalg.norm(offset))
+        if length < 2 * MIN_CAPSULE_RADIUS:
+            continue
+        capsules.append(
+            Geom(
+                name=f"{name}_{len(capsules)}",
+                type=GEOM.mjGEOM_CAPSULE,
+                size=(max(MIN_CAPSULE_RADIUS, CAPSULE_RADIUS_RATIO * length), length / 2.0),
+                pos=vec(offset / 2.0),
+                quat=rotation_quat(rotation_z_to(offset / length)),
+            )
+        )
+    return capsules

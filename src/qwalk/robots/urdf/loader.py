@@ -1,0 +1,144 @@
+"""``load_urdf_robot``: the URDF import as a pipeline.
+
+parse (:mod:`~qwalk.robots.urdf.tree`) → check (floating root, tree, masses, serial legs) →
+detect legs and feet (:mod:`~qwalk.robots.urdf.legs`) → build the spec
+(:mod:`~qwalk.robots.urdf.spec`, then the generic steps of :mod:`qwalk.robots.build`) → derive the
+defaults (:mod:`qwalk.robots.derive`) → apply the overrides (:mod:`~qwalk.robots.urdf.overrides`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from functools import partial
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from qwalk.errors import RobotError
+from qwalk.gait import WalkParams
+from qwalk.geometry import SIDES
+from qwalk.robots.build import ModelSource, pressure_sensor_names
+from qwalk.robots.derive import derive_default_params, derive_search_space
+from qwalk.robots.robot import ROBOT_SEARCH_KEYS, Robot, finalize_robot, merge_search_space
+from qwalk.robots.urdf.collisions import collision_geoms
+from qwalk.robots.urdf.legs import (
+    IMU_SITE,
+    SOLE_SITES,
+    check_serial_legs,
+    find_feet,
+    ground_height,
+    ik_seed,
+    imu_site,
+    sole_sites,
+)
+from qwalk.robots.urdf.overrides import (
+    override_arm_pose,
+    override_default_params,
+    override_search_space,
+    read_overrides,
+)
+from qwalk.robots.urdf.shapes import geom_corners
+from qwalk.robots.urdf.spec import Joint, build_spec, describe, servo_joints
+from qwalk.robots.urdf.tree import Node, body_tree, moving_inertias, parse, tree_root
+
+__all__ = ["load_urdf_robot"]
+
+
+def load_urdf_robot(path: str | Path) -> Robot:
+    """Import the robot of a URDF file (see :mod:`qwalk.robots.urdf` for what is done).
+
+    Args:
+        path: The ``.urdf`` file; an override YAML beside it
+            (:func:`~qwalk.robots.urdf.overrides.override_path`) is read.
+
+    Raises:
+        RobotError: with one line naming what is missing: the file, a floating root, two legs,
+            a tree (a parallel loop), masses; or a bad override YAML.
+    """
+    path = Path(path).expanduser()
+    if not path.is_file():
+        raise RobotError(f"{path}: no such URDF file")
+    overrides, where = read_overrides(path)
+    urdf = parse(path)
+    root, skip = tree_root(path, urdf)
+    trunk = str(overrides.get("trunk", root))
+    nodes = body_tree(path, urdf, trunk, skip)
+    inertias = moving_inertias(path, nodes)
+    total_mass = sum(m for m, _, _ in inertias.values())
+    for index in range(len(nodes)):
+        nodes[index].geoms = collision_geoms(path, nodes, index)
+
+    feet = find_feet(path, nodes, overrides, where)
+    check_serial_legs(path, nodes, feet)
+    ground = ground_height(feet)
+    sites, foot_size = sole_sites(nodes, feet)
+    sites.append(imu_site(path, nodes, overrides, where))
+
+    joints = servo_joints(nodes, overrides, where, total_mass)
+    description = describe(urdf.robot.name or path.stem, nodes, inertias, joints, ground)
+    leg_joints = {side: feet[side].joints for side in SIDES}
+    ranges = {name: joint.range for name, joint in joints.items()}
+    seed = ik_seed(path, nodes, leg_joints, ranges)
+    arm_pose = override_arm_pose(_arm_pose(joints, leg_joints), overrides, where)
+    robot = Robot(
+        name=str(overrides.get("name", description.name)),
+        team=str(overrides.get("team", "unknown")),
+        height=float(overrides.get("height", _top(nodes) - ground)),
+        licence=str(overrides.get("licence", "see the URDF")),
+        source=str(overrides.get("source", f"URDF {path.name}, imported by qwalk.robots.urdf")),
+        model_path=path.resolve(),
+        leg_joints=leg_joints,
+        sole_sites=dict(SOLE_SITES),
+        imu_site=IMU_SITE,
+        trunk_body=trunk,
+        pressure_sensors=pressure_sensor_names(),
+        foot_size=foot_size,
+        standing_trunk_height=-ground,
+        arm_pose=arm_pose,
+        ik_seed=seed,
+        default_params=WalkParams(),
+        search_space={},
+        model_source=ModelSource(
+            path=path.resolve(), builder=partial(build_spec, description), add_sites=tuple(sites)
+        ),
+    )
+    return _derived(finalize_robot(robot), overrides, path, where)
+
+
+def _arm_pose(joints: dict[str, Joint], leg_joints: dict[str, tuple[str, ...]]) -> dict[str, float]:
+    """Every actuated non-leg joint at 0 [rad], clipped to its range."""
+    in_legs = {j for side in SIDES for j in leg_joints[side]}
+    actuated = [name for name, joint in joints.items() if joint.mimic is None]
+    arm_pose = {}
+    for name in actuated:
+        if name in in_legs:
+            continue
+        lo, hi = joints[name].range or (-math.inf, math.inf)
+        arm_pose[name] = float(np.clip(0.0, lo, hi))
+    return arm_pose
+
+
+def _top(nodes: list[Node]) -> float:
+    """[m] z of the highest point of the geoms at q = 0 (of the link origins without geoms)."""
+    if not any(n.geoms for n in nodes):
+        return float(max(n.world[2, 3] for n in nodes))
+    return max(
+        float((geom_corners(g) @ n.world[:3, :3].T + n.world[:3, 3])[:, 2].max())
+        for n in nodes
+        for g in (n.geoms or [])
+    )
+
+
+def _derived(robot: Robot, overrides: dict[str, Any], path: Path, where: Path | None) -> Robot:
+    """``robot`` with its stance, defaults and search ranges from the kinematics; the overrides
+    have the last word."""
+    params, seed, standing = derive_default_params(robot)
+    params = override_default_params(params, overrides, where)
+    robot = replace(robot, default_params=params, ik_seed=seed, standing_trunk_height=standing)
+    own = override_search_space(derive_search_space(robot), overrides, where)
+    missing = [k for k in ROBOT_SEARCH_KEYS if k not in own]
+    if missing:
+        raise RobotError(f"{path}: no search range for {missing}")
+    return replace(robot, search_space=merge_search_space(own, where or path))

@@ -1,0 +1,267 @@
+"""The MuJoCo spec of an imported URDF: bodies, joints, inertias, geoms and position servos.
+
+One body per link (link names kept), the trunk as the free-floating root; hinge / slide joints with
+the URDF axes and limits; ``mimic`` joints outside the legs follow their leader through an
+equality constraint; a position servo per moving joint: ``kp = effort / SERVO_SATURATION_ERROR``,
+force limit ``effort``, joint damping ``effort / velocity`` (the back-EMF that caps the speed of a
+saturated servo at the URDF velocity limit), armature ``ARMATURE_PER_TORQUE * effort``; all
+overridable.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from qwalk.robots.urdf.overrides import per_joint
+from qwalk.robots.urdf.shapes import Geom, rotation_quat, vec
+from qwalk.robots.urdf.tree import Node
+
+__all__ = [
+    "ARMATURE_PER_TORQUE",
+    "DEFAULT_EFFORT_PER_WEIGHT",
+    "DEFAULT_VELOCITY",
+    "MIN_INERTIA",
+    "SERVO_SATURATION_ERROR",
+    "Body",
+    "Description",
+    "Joint",
+    "build_spec",
+    "describe",
+    "servo_joints",
+]
+
+SERVO_SATURATION_ERROR = 0.22
+"""[rad] Position error at which a servo reaches its effort limit: kp = effort / this.
+(Wolfgang's MX-106: 10 N m / 45 N m/rad.)"""
+ARMATURE_PER_TORQUE = 0.0025
+"""[kg m² / (N m)] Reflected rotor inertia per newton metre of effort (MX-106: 0.025 kg m²)."""
+DEFAULT_EFFORT_PER_WEIGHT = 0.1
+"""[m] Effort of a joint without a URDF effort limit: the robot's weight times this lever."""
+DEFAULT_VELOCITY = 6.0
+"""[rad/s] Speed of a joint without a URDF velocity limit."""
+MIN_INERTIA = 1e-8
+"""[kg m²] Lower bound of the principal inertias (a point mass of a URDF becomes a tiny ball)."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class Joint:
+    """A moving joint and its servo."""
+
+    name: str
+    slide: bool
+    axis: tuple[float, float, float]
+    range: tuple[float, float] | None
+    effort: float
+    velocity: float
+    damping: float
+    frictionloss: float
+    armature: float
+    kp: float
+    mimic: tuple[str, float, float] | None
+    """(leader joint, multiplier, offset) or None."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class Body:
+    """One link as a body: pose in its parent body, the joint it moves on, lumped inertia."""
+
+    name: str
+    parent: int
+    """Index of the parent body in the body list, -1 for the trunk."""
+    pos: tuple[float, float, float]
+    quat: tuple[float, float, float, float]
+    joint: Joint | None
+    mass: float
+    ipos: tuple[float, float, float]
+    fullinertia: tuple[float, ...]
+    """(ixx, iyy, izz, ixy, ixz, iyz) [kg m²] about the centre of mass, in the body frame."""
+    geoms: tuple[Geom, ...]
+
+
+@dataclass(frozen=True, kw_only=True)
+class Description:
+    """Everything needed to build the MuJoCo spec of an imported URDF (plain, picklable data)."""
+
+    name: str
+    bodies: tuple[Body, ...]
+
+
+def _joint(
+    node: Node, overrides: dict[str, Any], where: Path | None, default_effort: float
+) -> Joint:
+    joint = node.joint
+    limit = joint.limit
+    effort = float(limit.effort) if limit is not None and limit.effort else default_effort
+    velocity = float(limit.velocity) if limit is not None and limit.velocity else DEFAULT_VELOCITY
+    limited = (
+        joint.type != "continuous"
+        and limit is not None
+        and limit.lower is not None
+        and limit.upper is not None
+        and float(limit.lower) < float(limit.upper)
+    )
+    dynamics = joint.dynamics
+    urdf_damping = float(dynamics.damping or 0.0) if dynamics is not None else 0.0
+    friction = float(dynamics.friction or 0.0) if dynamics is not None else 0.0
+    axis = np.array(joint.axis if joint.axis is not None else (1.0, 0.0, 0.0), float)
+    mimic = joint.mimic
+    return Joint(
+        name=joint.name,
+        slide=joint.type == "prismatic",
+        axis=vec(axis / np.linalg.norm(axis)),
+        range=(float(limit.lower), float(limit.upper)) if limited else None,
+        effort=effort,
+        velocity=velocity,
+        damping=per_joint(
+            overrides.get("damping"),
+            joint.name,
+            max(urdf_damping, effort / velocity),
+            where,
+            "damping",
+        ),
+        frictionloss=friction,
+        armature=per_joint(
+            overrides.get("armature"),
+            joint.name,
+            ARMATURE_PER_TORQUE * effort,
+            where,
+            "armature",
+        ),
+        kp=per_joint(overrides.get("kp"), joint.name, effort / SERVO_SATURATION_ERROR, where, "kp"),
+        mimic=(
+            None
+            if mimic is None
+            else (mimic.joint, float(mimic.multiplier or 1.0), float(mimic.offset or 0.0))
+        ),
+    )
+
+
+def servo_joints(
+    nodes: list[Node], overrides: dict[str, Any], where: Path | None, total_mass: float
+) -> dict[str, Joint]:
+    """Joint name -> the joint and its servo, for every moving link of ``nodes``.
+
+    ``total_mass`` [kg] sets the effort of a joint without a URDF effort limit.
+    """
+    default_effort = DEFAULT_EFFORT_PER_WEIGHT * total_mass * 9.81
+    return {n.joint.name: _joint(n, overrides, where, default_effort) for n in nodes if n.joint}
+
+
+def describe(
+    name: str,
+    nodes: list[Node],
+    inertias: dict[int, tuple[float, np.ndarray, np.ndarray]],
+    joints: dict[str, Joint],
+    ground: float,
+) -> Description:
+    """The plain description of the model: ``nodes`` as bodies, the trunk lowered by ``ground``
+    [m] (the lowest point on z = 0)."""
+    bodies = []
+    for index, node in enumerate(nodes):
+        mass, com, inertia = inertias.get(index, (0.0, np.zeros(3), np.zeros((3, 3))))
+        pos = node.to_parent[:3, 3].copy()
+        if index == 0:
+            pos[2] -= ground  # the lowest point on z = 0
+        bodies.append(
+            Body(
+                name=node.link.name,
+                parent=node.parent,
+                pos=vec(pos),
+                quat=rotation_quat(node.to_parent[:3, :3]),
+                joint=joints.get(node.joint.name) if node.joint is not None else None,
+                mass=mass,
+                ipos=vec(com),
+                fullinertia=(
+                    inertia[0, 0],
+                    inertia[1, 1],
+                    inertia[2, 2],
+                    inertia[0, 1],
+                    inertia[0, 2],
+                    inertia[1, 2],
+                ),
+                geoms=tuple(node.geoms or ()),
+            )
+        )
+    return Description(name=name, bodies=tuple(bodies))
+
+
+def build_spec(description: Description) -> mujoco.MjSpec:
+    """The MjSpec of an imported URDF: bodies, joints, inertias, geoms and position servos."""
+    spec = mujoco.MjSpec()
+    spec.modelname = description.name
+    spec.compiler.degree = False
+    spec.compiler.boundinertia = MIN_INERTIA
+    spec.compiler.balanceinertia = True
+    created: list[Any] = []
+    for body in description.bodies:
+        parent = spec.worldbody if body.parent < 0 else created[body.parent]
+        created.append(_add_body(parent, body))
+    for body in description.bodies:
+        if body.joint is not None:
+            _add_servo(spec, body.joint)
+    return spec
+
+
+def _add_body(parent: Any, body: Body) -> Any:
+    """Add ``body`` (inertia, joint, geoms) under the spec body ``parent``; return the new one."""
+    new = parent.add_body(name=body.name, pos=list(body.pos), quat=list(body.quat))
+    if body.mass > 0.0:
+        new.mass = body.mass
+        new.ipos = list(body.ipos)
+        new.fullinertia = list(body.fullinertia)
+        new.explicitinertial = True
+    joint = body.joint
+    if joint is not None:
+        new.add_joint(
+            name=joint.name,
+            type=mujoco.mjtJoint.mjJNT_SLIDE if joint.slide else mujoco.mjtJoint.mjJNT_HINGE,
+            axis=list(joint.axis),
+            range=list(joint.range or (0.0, 0.0)),
+            limited=(
+                mujoco.mjtLimited.mjLIMITED_TRUE
+                if joint.range
+                else mujoco.mjtLimited.mjLIMITED_FALSE
+            ),
+            damping=joint.damping,
+            frictionloss=joint.frictionloss,
+            armature=joint.armature,
+        )
+    for geom in body.geoms:
+        new.add_geom(
+            name=geom.name,
+            type=geom.type,
+            size=list(geom.size) + [0.0] * (3 - len(geom.size)),
+            pos=list(geom.pos),
+            quat=list(geom.quat),
+            rgba=[0.45, 0.47, 0.52, 1.0],
+        )
+    return new
+
+
+def _add_servo(spec: mujoco.MjSpec, joint: Joint) -> None:
+    """The position servo of ``joint``, or for a mimic joint the equality to its leader."""
+    if joint.mimic is not None:
+        leader, multiplier, offset = joint.mimic
+        spec.add_equality(
+            name=f"{joint.name}_mimic",
+            type=mujoco.mjtEq.mjEQ_JOINT,
+            objtype=mujoco.mjtObj.mjOBJ_JOINT,
+            name1=joint.name,
+            name2=leader,
+            data=[offset, multiplier] + [0.0] * 10,
+        )
+        return
+    actuator = spec.add_actuator(
+        name=joint.name, target=joint.name, trntype=mujoco.mjtTrn.mjTRN_JOINT
+    )
+    actuator.set_to_position(kp=joint.kp)
+    actuator.forcerange = [-joint.effort, joint.effort]
+    actuator.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+    if joint.range:
+        actuator.ctrlrange = list(joint.range)
+        actuator.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
