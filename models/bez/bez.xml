@@ -9,10 +9,12 @@
   origin on its joint axis. The trunk frame is the URDF base_link (hip level; the URDF torso and the
   PROTO robot frame are 0.156 m above it). Joint names are the URDF's, brackets and spaces included.
 
-  Servos (position actuators, kp = proportional gain [N m / rad], forcerange = stall torque):
-    MX-28 (14.8 V)  3.1 N m  7.02 rad/s  all 18 joints; kp 20 = 3.1 N m / 0.15 rad
-  The joint damping acts as the motor's back-EMF: a saturated servo reaches at most
-  forcerange / damping = 3.1 / 0.44 = 7.0 rad/s, its rated speed (stored in actuator_user[:, 0]).
+  Servos (position actuators, kp = proportional gain [N m / rad]):
+    MX-28 (14.8 V)  all 18 joints; kp 20 = 3.1 N m / 0.15 rad
+  Stall torque and no-load speed of every servo come from the `servos` section of robot.yaml,
+  the single source: qwalk.robots.servos sets forcerange = stall torque, joint damping = stall
+  torque / no-load speed (the back-EMF that caps a saturated servo at its no-load speed) and
+  actuator_user[0] = the no-load speed. kp, armature and frictionloss stay here.
 
   No floor, no <option>: qwalk.robots adds the terrain and the 2 ms timestep.
   Collision: feet contype=1 conaffinity=1; every other geom contype=2 conaffinity=0.
@@ -20,7 +22,6 @@
 
 <mujoco model="bez">
   <compiler angle="radian" autolimits="true"/>
-  <size nuser_actuator="1"/>
   <visual>
     <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5"/>
   </visual>
@@ -29,7 +30,6 @@
     <default class="bez">
       <geom friction="0.5 0.005 0.0001"/>
       <site group="4" rgba="0.9 0.2 0.2 0.5"/>
-      <position forcelimited="true"/>
       <default class="body">
         <geom contype="2" conaffinity="0" rgba="0.35 0.37 0.42 1"/>
       </default>
@@ -39,10 +39,9 @@
       <default class="pressure">
         <site type="box" size="0.008 0.008 0.008" rgba="0.2 0.8 0.2 0.5"/>
       </default>
-      <!-- rated speed [rad/s] in user -->
       <default class="mx28">
-        <joint damping="0.44" armature="0.006" frictionloss="0.04"/>
-        <position kp="20" forcerange="-3.1 3.1" user="7.02"/>
+        <joint armature="0.006" frictionloss="0.04"/>
+        <position kp="20"/>
       </default>
     </default>
   </default>

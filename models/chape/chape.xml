@@ -10,11 +10,12 @@
   the PROTO robot frame are 0.12335 m above it). Joint names are the URDF's. At q = 0 the arms are
   stretched sideways (T-pose).
 
-  Servos (position actuators, kp = proportional gain [N m / rad], forcerange = stall torque):
-    MX-28 class at 12 V (PROTO fields "MX24-torque/-vel")  2.5 N m  5.76 rad/s  all 20 joints;
-    kp 17 = 2.5 N m / 0.15 rad
-  The joint damping acts as the motor's back-EMF: a saturated servo reaches at most
-  forcerange / damping = 2.5 / 0.43 = 5.8 rad/s, its rated speed (stored in actuator_user[:, 0]).
+  Servos (position actuators, kp = proportional gain [N m / rad]):
+    MX-28 class at 12 V (PROTO fields "MX24-torque/-vel")  all 20 joints; kp 17 = 2.5 N m / 0.15 rad
+  Stall torque and no-load speed of every servo come from the `servos` section of robot.yaml,
+  the single source: qwalk.robots.servos sets forcerange = stall torque, joint damping = stall
+  torque / no-load speed (the back-EMF that caps a saturated servo at its no-load speed) and
+  actuator_user[0] = the no-load speed. kp, armature and frictionloss stay here.
 
   No floor, no <option>: qwalk.robots adds the terrain and the 2 ms timestep.
   Collision: feet contype=1 conaffinity=1; every other geom contype=2 conaffinity=0.
@@ -22,7 +23,6 @@
 
 <mujoco model="chape">
   <compiler angle="radian" autolimits="true"/>
-  <size nuser_actuator="1"/>
   <visual>
     <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5"/>
   </visual>
@@ -31,7 +31,6 @@
     <default class="chape">
       <geom friction="0.5 0.005 0.0001"/>
       <site group="4" rgba="0.9 0.2 0.2 0.5"/>
-      <position forcelimited="true"/>
       <default class="body">
         <geom contype="2" conaffinity="0" rgba="0.35 0.37 0.42 1"/>
       </default>
@@ -41,10 +40,9 @@
       <default class="pressure">
         <site type="box" size="0.008 0.008 0.008" rgba="0.2 0.8 0.2 0.5"/>
       </default>
-      <!-- rated speed [rad/s] in user -->
       <default class="mx28_12v">
-        <joint damping="0.43" armature="0.006" frictionloss="0.033"/>
-        <position kp="17" forcerange="-2.5 2.5" user="5.76"/>
+        <joint armature="0.006" frictionloss="0.033"/>
+        <position kp="17"/>
       </default>
     </default>
   </default>

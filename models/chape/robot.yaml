@@ -1,5 +1,5 @@
 # Chape (ITAndroids): qwalk's own MJCF built from primitive shapes.
-# Schema: docs/CONTRACTS.md ("robot.yaml per built-in robot").
+# Schema: docs/ARCHITECTURE.md ("robot.yaml per built-in robot").
 name: chape
 team: ITAndroids (Instituto Tecnologico de Aeronautica)
 height: 0.53            # [m]
@@ -70,3 +70,23 @@ search_space:           # robot-specific ranges [lo, hi] (reference §3.1, PPS w
   trunk_x_offset: [-0.03, 0.03]
   trunk_y_offset: [-0.03, 0.03]
   trunk_z_movement: [0.0, 0.03]
+
+# Servo model (qwalk.robots.servos; schema in docs/ARCHITECTURE.md): per servo type the stall torque
+# [N m] and no-load speed [rad/s] at `voltage` [V], scaled to the supply voltage by supply / voltage.
+# The build step gives each joint forcerange +-stall torque, joint damping stall torque / no-load
+# speed (the motor's back-EMF: torque falls linearly to zero at the no-load speed) and
+# actuator_user[0] = the no-load speed (its rated speed). These figures are the single source:
+# the MJCF carries none. Sources of every figure: README.md.
+servos:
+  supply_voltage: 12.0     # [V], the voltage of the PROTO figures (an MX-28 at 12 V)
+  types:
+    MX-28:
+      {stall_torque: 2.5, no_load_speed: 5.76, voltage: 12.0,
+       source: "Chape.proto MX24-torque / MX24-vel and the URDF effort / velocity; Robotis MX-28 datasheet: 2.5 N m, 55 rpm (5.76 rad/s) at 12 V"}
+  joints:
+    MX-28: [leftHipYaw, "leftHipRoll[hip]", leftHipPitch, leftKneePitch, leftAnklePitch, leftAnkleRoll, rightHipYaw, "rightHipRoll[hip]", rightHipPitch, rightKneePitch, rightAnklePitch, rightAnkleRoll, "leftShoulderPitch[shoulder]", leftShoulderYaw, leftElbowYaw, "rightShoulderPitch[shoulder]", rightShoulderYaw, rightElbowYaw, neckYaw, neckPitch]
+
+# Control delay [ticks of 8 ms]. 0: qwalk sends each tick's targets at the start of the tick, and
+# the paper's Webots simulation (which the Table 2 figures come from) had no bus latency; the
+# robustness tests perturb it.
+control_delay: 0

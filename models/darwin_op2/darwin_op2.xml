@@ -11,10 +11,12 @@
   origin on its joint axis. The trunk frame is the URDF base_link (hip-yaw level; the URDF torso is
   0.0907 m above it). Joint names are the URDF's. At q = 0 the forearms point forward.
 
-  Servos (position actuators, kp = proportional gain [N m / rad], forcerange = stall torque):
-    MX-28 (URDF effort / velocity)  2.8 N m  5.65 rad/s  all 20 joints; kp 19 = 2.8 N m / 0.15 rad
-  The joint damping acts as the motor's back-EMF: a saturated servo reaches at most
-  forcerange / damping = 2.8 / 0.5 = 5.6 rad/s, its rated speed (stored in actuator_user[:, 0]).
+  Servos (position actuators, kp = proportional gain [N m / rad]):
+    MX-28 (URDF effort / velocity)  all 20 joints; kp 19 = 2.8 N m / 0.15 rad
+  Stall torque and no-load speed of every servo come from the `servos` section of robot.yaml,
+  the single source: qwalk.robots.servos sets forcerange = stall torque, joint damping = stall
+  torque / no-load speed (the back-EMF that caps a saturated servo at its no-load speed) and
+  actuator_user[0] = the no-load speed. kp, armature and frictionloss stay here.
 
   No floor, no <option>: qwalk.robots adds the terrain and the 2 ms timestep.
   Collision: feet contype=1 conaffinity=1; every other geom contype=2 conaffinity=0.
@@ -22,7 +24,6 @@
 
 <mujoco model="darwin_op2">
   <compiler angle="radian" autolimits="true"/>
-  <size nuser_actuator="1"/>
   <visual>
     <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5"/>
   </visual>
@@ -31,7 +32,6 @@
     <default class="darwin_op2">
       <geom friction="0.5 0.005 0.0001"/>
       <site group="4" rgba="0.9 0.2 0.2 0.5"/>
-      <position forcelimited="true"/>
       <default class="body">
         <geom contype="2" conaffinity="0" rgba="0.35 0.37 0.42 1"/>
       </default>
@@ -41,10 +41,9 @@
       <default class="pressure">
         <site type="box" size="0.008 0.008 0.008" rgba="0.2 0.8 0.2 0.5"/>
       </default>
-      <!-- rated speed [rad/s] in user -->
       <default class="mx28">
-        <joint damping="0.5" armature="0.006" frictionloss="0.036"/>
-        <position kp="19" forcerange="-2.8 2.8" user="5.655"/>
+        <joint armature="0.006" frictionloss="0.036"/>
+        <position kp="19"/>
       </default>
     </default>
   </default>

@@ -15,19 +15,21 @@
   Frames: every body frame is parallel to the trunk frame at q = 0 (x forward, y left, z up) with
   its origin on its joint axis; the trunk frame is the URDF torso frame.
 
-  Motors (position actuators, forcerange = URDF effort, kp [N m / rad], damping = effort/velocity):
-    hip_yaw_pitch  2 x 1.674 N m (one 3.348 N m motor), 4.16 rad/s, kp 2 x 12.5, damping 2 x 0.402
-    leg_3_348      3.348 N m, 4.16 rad/s  hip roll, ankle roll          kp 25  damping 0.804
-    leg_3_023      3.023 N m, 6.40 rad/s  hip pitch, knee, ankle pitch  kp 25  damping 0.472
-    arm_*          1.33-1.78 N m          shoulders, elbow yaw, head    kp 7.5 x effort (>= 10)
-  The rated speed of each motor is stored in actuator_user[:, 0] [rad/s].
+  Motors (position actuators, kp [N m / rad]), one class per URDF effort / velocity:
+    hip_yaw_pitch  half of the one hip yaw-pitch motor   kp 2 x 12.5
+    leg_3_348      hip roll, ankle roll                  kp 25
+    leg_3_023      hip pitch, knee, ankle pitch          kp 25
+    arm_*          shoulders, elbow yaw, head            kp 7.5 x effort (>= 10)
+  Stall torque and no-load speed of every motor come from the `servos` section of robot.yaml,
+  the single source: qwalk.robots.servos sets forcerange = stall torque, joint damping = stall
+  torque / no-load speed (the back-EMF that caps a saturated motor at its no-load speed) and
+  actuator_user[0] = the no-load speed. kp, armature and frictionloss stay here.
 
   No floor, no <option>: qwalk.robots adds the terrain and the 2 ms timestep.
   Collision: feet contype=1 conaffinity=1; every other geom contype=2 conaffinity=0.
 -->
 <mujoco model="nao">
   <compiler angle="radian" autolimits="true"/>
-  <size nuser_actuator="1"/>
   <visual>
     <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5"/>
   </visual>
@@ -36,7 +38,6 @@
     <default class="nao">
       <geom friction="0.5 0.005 0.0001"/>
       <site group="4" rgba="0.9 0.2 0.2 0.5"/>
-      <position forcelimited="true"/>
       <default class="body">
         <geom contype="2" conaffinity="0" rgba="0.35 0.37 0.42 1"/>
       </default>
@@ -46,38 +47,37 @@
       <default class="pressure">
         <site type="box" size="0.012 0.012 0.01" rgba="0.2 0.8 0.2 0.5"/>
       </default>
-      <!-- rated speed [rad/s] in user -->
       <default class="arm_1_547">
-        <joint damping="0.187" armature="0.004" frictionloss="0.02"/>
-        <position kp="11.6" forcerange="-1.547 1.547" user="8.26797"/>
+        <joint armature="0.004" frictionloss="0.02"/>
+        <position kp="11.6"/>
       </default>
       <default class="arm_1_532">
-        <joint damping="0.213" armature="0.004" frictionloss="0.02"/>
-        <position kp="11.5" forcerange="-1.532 1.532" user="7.19407"/>
+        <joint armature="0.004" frictionloss="0.02"/>
+        <position kp="11.5"/>
       </default>
       <default class="hip_yaw_pitch">
-        <joint damping="0.402" armature="0.005" frictionloss="0.025"/>
-        <position kp="12.5" forcerange="-1.674 1.674" user="4.16174"/>
+        <joint armature="0.005" frictionloss="0.025"/>
+        <position kp="12.5"/>
       </default>
       <default class="leg_3_348">
-        <joint damping="0.804" armature="0.01" frictionloss="0.05"/>
-        <position kp="25" forcerange="-3.348 3.348" user="4.16174"/>
+        <joint armature="0.01" frictionloss="0.05"/>
+        <position kp="25"/>
       </default>
       <default class="leg_3_023">
-        <joint damping="0.472" armature="0.01" frictionloss="0.05"/>
-        <position kp="25" forcerange="-3.023 3.023" user="6.40239"/>
+        <joint armature="0.01" frictionloss="0.05"/>
+        <position kp="25"/>
       </default>
       <default class="arm_1_329">
-        <joint damping="0.161" armature="0.004" frictionloss="0.02"/>
-        <position kp="10" forcerange="-1.329 1.329" user="8.26797"/>
+        <joint armature="0.004" frictionloss="0.02"/>
+        <position kp="10"/>
       </default>
       <default class="arm_1_784">
-        <joint damping="0.248" armature="0.004" frictionloss="0.02"/>
-        <position kp="13.4" forcerange="-1.7835 1.7835" user="7.19407"/>
+        <joint armature="0.004" frictionloss="0.02"/>
+        <position kp="13.4"/>
       </default>
       <default class="arm_1_783">
-        <joint damping="0.248" armature="0.004" frictionloss="0.02"/>
-        <position kp="13.4" forcerange="-1.783 1.783" user="7.19407"/>
+        <joint armature="0.004" frictionloss="0.02"/>
+        <position kp="13.4"/>
       </default>
     </default>
   </default>

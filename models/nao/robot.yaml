@@ -1,5 +1,5 @@
 # NAO V5 (Aldebaran / SoftBank Robotics): qwalk's own MJCF built from primitive shapes.
-# Schema: docs/CONTRACTS.md ("robot.yaml per built-in robot"); derivation: models/nao/README.md.
+# Schema: docs/ARCHITECTURE.md ("robot.yaml per built-in robot"); derivation: models/nao/README.md.
 # The hip yaw-pitch is ONE motor shared by both legs: LHipYawPitch and RHipYawPitch are coupled by
 # the joint equality `hip_yaw_pitch_coupling` (RHipYawPitch = LHipYawPitch). See README.md, "IK".
 name: nao
@@ -76,3 +76,51 @@ search_space:           # robot-specific ranges [lo, hi], reference §3.1 (PPS "
   trunk_x_offset: [-0.05, 0.05]
   trunk_y_offset: [-0.05, 0.05]
   trunk_z_movement: [0.0, 0.025]
+
+# Servo model (qwalk.robots.servos; schema in docs/ARCHITECTURE.md): per servo type the stall torque
+# [N m] and no-load speed [rad/s] at `voltage` [V], scaled to the supply voltage by supply / voltage.
+# The build step gives each joint forcerange +-stall torque, joint damping stall torque / no-load
+# speed (the motor's back-EMF: torque falls linearly to zero at the no-load speed) and
+# actuator_user[0] = the no-load speed (its rated speed). These figures are the single source:
+# the MJCF carries none. Sources of every figure: README.md.
+servos:
+  supply_voltage: 21.6     # [V] NAO battery, nominal; taken as the URDF figures' voltage (none stated)
+  types:
+    hip_yaw_pitch:
+      {stall_torque: 1.674, no_load_speed: 4.16174, voltage: 21.6,
+       source: "half of the URDF HipYawPitch limit (effort 3.348 N m, velocity 4.16174 rad/s): its one motor drives the two coupled hinges"}
+    motor_3_348:
+      {stall_torque: 3.348, no_load_speed: 4.16174, voltage: 21.6,
+       source: "SoftBank NAO V5 URDF <limit effort velocity> of HipRoll / AnkleRoll: 3.348 N m, 4.16174 rad/s"}
+    motor_3_023:
+      {stall_torque: 3.023, no_load_speed: 6.40239, voltage: 21.6,
+       source: "SoftBank NAO V5 URDF <limit effort velocity> of HipPitch / KneePitch / AnklePitch: 3.023 N m, 6.40239 rad/s"}
+    arm_1_329:
+      {stall_torque: 1.329, no_load_speed: 8.26797, voltage: 21.6,
+       source: "SoftBank NAO V5 URDF <limit effort velocity> of ShoulderPitch: 1.329 N m, 8.26797 rad/s"}
+    arm_1_7835:
+      {stall_torque: 1.7835, no_load_speed: 7.19407, voltage: 21.6,
+       source: "SoftBank NAO V5 URDF <limit effort velocity> of LShoulderRoll: 1.7835 N m, 7.19407 rad/s"}
+    arm_1_783:
+      {stall_torque: 1.783, no_load_speed: 7.19407, voltage: 21.6,
+       source: "SoftBank NAO V5 URDF <limit effort velocity> of RShoulderRoll: 1.783 N m, 7.19407 rad/s"}
+    arm_1_547:
+      {stall_torque: 1.547, no_load_speed: 8.26797, voltage: 21.6,
+       source: "SoftBank NAO V5 URDF <limit effort velocity> of ElbowYaw / HeadYaw: 1.547 N m, 8.26797 rad/s"}
+    arm_1_532:
+      {stall_torque: 1.532, no_load_speed: 7.19407, voltage: 21.6,
+       source: "SoftBank NAO V5 URDF <limit effort velocity> of HeadPitch: 1.532 N m, 7.19407 rad/s"}
+  joints:
+    hip_yaw_pitch: [LHipYawPitch, RHipYawPitch]
+    motor_3_348: [LHipRoll, LAnkleRoll, RHipRoll, RAnkleRoll]
+    motor_3_023: [LHipPitch, LKneePitch, LAnklePitch, RHipPitch, RKneePitch, RAnklePitch]
+    arm_1_329: [LShoulderPitch, RShoulderPitch]
+    arm_1_7835: [LShoulderRoll]
+    arm_1_783: [RShoulderRoll]
+    arm_1_547: [LElbowYaw, RElbowYaw, HeadYaw]
+    arm_1_532: [HeadPitch]
+
+# Control delay [ticks of 8 ms]. 0: qwalk sends each tick's targets at the start of the tick, and
+# the paper's Webots simulation (which the Table 2 figures come from) had no bus latency; the
+# robustness tests perturb it.
+control_delay: 0

@@ -1,7 +1,7 @@
 <!--
   NUgus (NUbots) - qwalk's own MuJoCo model, built from primitive shapes.
 
-  Figures (link masses, joint anchors, axes, limits, servo torques, speeds and damping, bounding
+  Figures (link masses, joint anchors, axes, limits, servo torques and speeds, bounding
   boxes, sole and IMU frames) are read from the NUbots HLVS Webots PROTO (NUgusMain.proto, MIT /
   Apache-2.0, (c) NUbots). No file of theirs is copied here; see README.md for how each figure was
   used and where the PROTO is inconsistent.
@@ -9,17 +9,19 @@
   Frames: every body frame is parallel to the trunk frame at q = 0 (x forward, y left, z up) with
   its origin on its joint axis; the trunk frame is the PROTO's Robot frame (at hip-yaw height).
 
-  Servos (position actuators, kp [N m / rad], forcerange = stall torque), as the PROTO assigns them:
-    MX-106  10.0 N m  5.76 rad/s  all leg joints               kp 45    damping 1.23 (PROTO)
-    MX-64    7.3 N m  8.17 rad/s  shoulders, elbows, neck/head  kp 25.5  damping 0.65 (PROTO)
-  The rated no-load speed of each servo is stored in actuator_user[:, 0] [rad/s].
+  Servos (position actuators, kp [N m / rad]), as the PROTO assigns them:
+    MX-106  all leg joints               kp 45
+    MX-64   shoulders, elbows, neck/head  kp 25.5
+  Stall torque and no-load speed of every servo come from the `servos` section of robot.yaml,
+  the single source: qwalk.robots.servos sets forcerange = stall torque, joint damping = stall
+  torque / no-load speed (the back-EMF that caps a saturated servo at its no-load speed) and
+  actuator_user[0] = the no-load speed. kp, armature and frictionloss stay here.
 
   No floor, no <option>: qwalk.robots adds the terrain and the 2 ms timestep.
   Collision: feet contype=1 conaffinity=1; every other geom contype=2 conaffinity=0.
 -->
 <mujoco model="nugus">
   <compiler angle="radian" autolimits="true"/>
-  <size nuser_actuator="1"/>
   <visual>
     <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5"/>
   </visual>
@@ -28,7 +30,6 @@
     <default class="nugus">
       <geom friction="0.5 0.005 0.0001"/>
       <site group="4" rgba="0.9 0.2 0.2 0.5"/>
-      <position forcelimited="true"/>
       <default class="body">
         <geom contype="2" conaffinity="0" rgba="0.35 0.37 0.42 1"/>
       </default>
@@ -38,14 +39,13 @@
       <default class="pressure">
         <site type="box" size="0.012 0.012 0.01" rgba="0.2 0.8 0.2 0.5"/>
       </default>
-      <!-- rated speed [rad/s] in user -->
       <default class="mx106">
-        <joint damping="1.23" armature="0.025" frictionloss="0.1"/>
-        <position kp="45" forcerange="-10.0 10.0" user="5.76"/>
+        <joint armature="0.025" frictionloss="0.1"/>
+        <position kp="45"/>
       </default>
       <default class="mx64">
-        <joint damping="0.65" armature="0.012" frictionloss="0.09"/>
-        <position kp="25.5" forcerange="-7.3 7.3" user="8.17"/>
+        <joint armature="0.012" frictionloss="0.09"/>
+        <position kp="25.5"/>
       </default>
     </default>
   </default>

@@ -1,5 +1,5 @@
 # Robotis OP3: the MuJoCo Menagerie model, taken from a Python package and adapted in code.
-# Schema: docs/CONTRACTS.md ("robot.yaml per built-in robot"); model source: models/op3/README.md.
+# Schema: docs/ARCHITECTURE.md ("robot.yaml per built-in robot"); model source: models/op3/README.md.
 name: op3
 team: Robotis
 height: 0.51            # [m]
@@ -118,3 +118,23 @@ search_space:           # robot-specific ranges [lo, hi] (reference section 3.1,
   trunk_x_offset: [-0.03, 0.03]
   trunk_y_offset: [-0.03, 0.03]
   trunk_z_movement: [0.0, 0.03]
+
+# Servo model (qwalk.robots.servos; schema in docs/ARCHITECTURE.md): per servo type the stall torque
+# [N m] and no-load speed [rad/s] at `voltage` [V], scaled to the supply voltage by supply / voltage.
+# The build step gives each joint forcerange +-stall torque, joint damping stall torque / no-load
+# speed (the motor's back-EMF: torque falls linearly to zero at the no-load speed) and
+# actuator_user[0] = the no-load speed (its rated speed). These figures are the single source:
+# the MJCF carries none. Sources of every figure: README.md.
+servos:
+  supply_voltage: 12.0     # [V], the voltage of the XM430-W350 speed figure
+  types:
+    XM430-W350:
+      {stall_torque: 5.0, no_load_speed: 4.82, voltage: 12.0,
+       source: "stall torque: the Menagerie model's forcerange +-5 N m (kept; the Robotis XM430-W350 datasheet gives 4.1 N m at 12 V); no-load speed: Robotis XM430-W350 datasheet 46 rpm (4.82 rad/s) at 12 V"}
+  joints:
+    XM430-W350: [l_hip_yaw, l_hip_roll, l_hip_pitch, l_knee, l_ank_pitch, l_ank_roll, r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee, r_ank_pitch, r_ank_roll, l_sho_pitch, l_sho_roll, l_el, r_sho_pitch, r_sho_roll, r_el, head_pan, head_tilt]
+
+# Control delay [ticks of 8 ms]. 0: qwalk sends each tick's targets at the start of the tick, and
+# the paper's Webots simulation (which the Table 2 figures come from) had no bus latency; the
+# robustness tests perturb it.
+control_delay: 0

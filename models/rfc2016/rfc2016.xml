@@ -7,23 +7,25 @@
   No file of theirs is copied here; see README.md.
 
   Figures: link masses, centres of mass, inertias (PROTO physics), joint anchors, axes, limits,
-  servo torques, speeds and damping (PROTO HingeJointWithBacklash / RotationalMotor), bounding boxes.
+  servo torques and speeds (PROTO HingeJointWithBacklash / RotationalMotor), bounding boxes.
 
   Frames: every body frame is parallel to the trunk frame at q = 0 (x forward, y left, z up) with
   its origin on its joint axis; the trunk frame is the PROTO torso Solid frame (= URDF base).
 
-  Servos (position actuators, kp [N m / rad], forcerange = stall torque), as the PROTO assigns them:
-    MX-106  10.0 N m  5.76 rad/s  hip roll, hip pitch, knee, foot pitch  kp 45    damping 1.23
-    MX-64    7.3 N m  8.17 rad/s  hip yaw, foot roll, shoulders           kp 25.5  damping 0.65
-    MX-28    3.1 N m  7.02 rad/s  elbows, head                            kp 12    damping 0.31
-  The rated no-load speed of each servo is stored in actuator_user[:, 0] [rad/s].
+  Servos (position actuators, kp [N m / rad]), as the PROTO assigns them:
+    MX-106  hip roll, hip pitch, knee, foot pitch  kp 45
+    MX-64   hip yaw, foot roll, shoulders           kp 25.5
+    MX-28   elbows, head                            kp 12
+  Stall torque and no-load speed of every servo come from the `servos` section of robot.yaml,
+  the single source: qwalk.robots.servos sets forcerange = stall torque, joint damping = stall
+  torque / no-load speed (the back-EMF that caps a saturated servo at its no-load speed) and
+  actuator_user[0] = the no-load speed. kp, armature and frictionloss stay here.
 
   No floor, no <option>: qwalk.robots adds the terrain and the 2 ms timestep.
   Collision: feet contype=1 conaffinity=1; every other geom contype=2 conaffinity=0.
 -->
 <mujoco model="rfc2016">
   <compiler angle="radian" autolimits="true"/>
-  <size nuser_actuator="1"/>
   <visual>
     <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5"/>
   </visual>
@@ -32,7 +34,6 @@
     <default class="rfc2016">
       <geom friction="0.5 0.005 0.0001"/>
       <site group="4" rgba="0.9 0.2 0.2 0.5"/>
-      <position forcelimited="true"/>
       <default class="body">
         <geom contype="2" conaffinity="0" rgba="0.35 0.37 0.42 1"/>
       </default>
@@ -42,18 +43,17 @@
       <default class="pressure">
         <site type="box" size="0.012 0.012 0.01" rgba="0.2 0.8 0.2 0.5"/>
       </default>
-      <!-- rated speed [rad/s] in user -->
       <default class="mx106">
-        <joint damping="1.23" armature="0.025" frictionloss="0.1"/>
-        <position kp="45" forcerange="-10.0 10.0" user="5.76"/>
+        <joint armature="0.025" frictionloss="0.1"/>
+        <position kp="45"/>
       </default>
       <default class="mx64">
-        <joint damping="0.65" armature="0.012" frictionloss="0.09"/>
-        <position kp="25.5" forcerange="-7.3 7.3" user="8.17"/>
+        <joint armature="0.012" frictionloss="0.09"/>
+        <position kp="25.5"/>
       </default>
       <default class="mx28">
-        <joint damping="0.31" armature="0.006" frictionloss="0.05"/>
-        <position kp="12" forcerange="-3.1 3.1" user="7.02"/>
+        <joint armature="0.006" frictionloss="0.05"/>
+        <position kp="12"/>
       </default>
     </default>
   </default>

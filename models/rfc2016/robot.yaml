@@ -1,5 +1,5 @@
 # RFC2016 (01.RFC Berlin): qwalk's own MJCF built from primitive shapes.
-# Schema: docs/CONTRACTS.md ("robot.yaml per built-in robot"); derivation: models/rfc2016/README.md.
+# Schema: docs/ARCHITECTURE.md ("robot.yaml per built-in robot"); derivation: models/rfc2016/README.md.
 # LICENCE NOTE: the source figures are CC BY-NC-SA 4.0 (non-commercial, share-alike); this model,
 # as a work derived from those figures, is under CC BY-NC-SA 4.0 too, not under qwalk's MIT licence.
 name: rfc2016
@@ -71,3 +71,31 @@ search_space:           # robot-specific ranges [lo, hi], reference §3.1 (PPS "
   trunk_x_offset: [-0.05, 0.05]
   trunk_y_offset: [-0.05, 0.05]
   trunk_z_movement: [0.0, 0.05]
+
+# Servo model (qwalk.robots.servos; schema in docs/ARCHITECTURE.md): per servo type the stall torque
+# [N m] and no-load speed [rad/s] at `voltage` [V], scaled to the supply voltage by supply / voltage.
+# The build step gives each joint forcerange +-stall torque, joint damping stall torque / no-load
+# speed (the motor's back-EMF: torque falls linearly to zero at the no-load speed) and
+# actuator_user[0] = the no-load speed (its rated speed). These figures are the single source:
+# the MJCF carries none. Sources of every figure: README.md.
+servos:
+  supply_voltage: 14.8     # [V], the voltage of the PROTO / datasheet figures
+  types:
+    MX-106:
+      {stall_torque: 10.0, no_load_speed: 5.76, voltage: 14.8,
+       source: "RFCRobot2016Core.proto motor maxTorque / maxVelocity; Robotis MX-106 datasheet: 10.0 N m, 55 rpm (5.76 rad/s) at 14.8 V"}
+    MX-64:
+      {stall_torque: 7.3, no_load_speed: 8.17, voltage: 14.8,
+       source: "RFCRobot2016Core.proto motor maxTorque / maxVelocity; Robotis MX-64 datasheet: 7.3 N m, 78 rpm (8.17 rad/s) at 14.8 V"}
+    MX-28:
+      {stall_torque: 3.1, no_load_speed: 7.02, voltage: 14.8,
+       source: "RFCRobot2016Core.proto motor maxTorque / maxVelocity; Robotis MX-28 datasheet: 3.1 N m, 67 rpm (7.02 rad/s) at 14.8 V"}
+  joints:
+    MX-106: [LeftHipRoll, LeftHipPitch, LeftKnee, LeftFootPitch, RightHipRoll, RightHipPitch, RightKnee, RightFootPitch]
+    MX-64: [LeftHipYaw, LeftFootRoll, RightHipYaw, RightFootRoll, LeftShoulderPitch, LeftShoulderRoll, RightShoulderPitch, RightShoulderRoll]
+    MX-28: [LeftElbow, RightElbow, HeadYaw, HeadPitch]
+
+# Control delay [ticks of 8 ms]. 0: qwalk sends each tick's targets at the start of the tick, and
+# the paper's Webots simulation (which the Table 2 figures come from) had no bus latency; the
+# robustness tests perturb it.
+control_delay: 0

@@ -1,5 +1,5 @@
 # Wolfgang-OP (Hamburg Bit-Bots): qwalk's own MJCF built from primitive shapes.
-# Schema: docs/CONTRACTS.md ("robot.yaml per built-in robot").
+# Schema: docs/ARCHITECTURE.md ("robot.yaml per built-in robot").
 name: wolfgang
 team: Hamburg Bit-Bots
 height: 0.83            # [m]
@@ -51,9 +51,10 @@ ik_seed:
 # WalkParams overrides (qwalk.params.WalkParams; the rest keep their defaults). Hand-tuned only
 # until the robot walks on the grass at 125 Hz; the optimizer does better. The 13 optimized engine
 # parameters are the Opt-2022 Webots values of the Bit-Bots (the WalkParams defaults), written out
-# so that this file does not depend on the code's defaults. Node-level corrections: x_bias cancels
-# a forward creep of ~0.05 m/s when stepping in place; the speed multipliers make up for the
-# slip on grass.
+# so that this file does not depend on the code's defaults. Node-level corrections, calibrated on
+# the grass with servo speed limits and contact that holds (10 s walks: +0.15 m/s -> 1.59 m,
+# -0.1 m/s -> -1.02 m, in place -0.02 m, 0.5 rad/s -> 5.04 rad): x_bias cancels the forward creep
+# of stepping in place; the speed multipliers map the command to the speed walked.
 default_params:
   freq: 1.98138
   double_support_ratio: 0.03192
@@ -68,9 +69,9 @@ default_params:
   trunk_x_offset: -0.01776
   trunk_y_offset: -0.00036
   trunk_z_movement: 0.01679
-  x_bias: -0.0125               # [m per step]
-  x_speed_multiplier: 1.1
-  yaw_speed_multiplier: 1.15
+  x_bias: -0.016                # [m per step]
+  x_speed_multiplier: 0.85
+  yaw_speed_multiplier: 1.03
 
 search_space:           # robot-specific ranges [lo, hi]
   trunk_height: [0.39, 0.43]
@@ -79,3 +80,31 @@ search_space:           # robot-specific ranges [lo, hi]
   trunk_x_offset: [-0.05, 0.05]
   trunk_y_offset: [-0.05, 0.05]
   trunk_z_movement: [0.0, 0.05]
+
+# Servo model (qwalk.robots.servos; schema in docs/ARCHITECTURE.md): per servo type the stall torque
+# [N m] and no-load speed [rad/s] at `voltage` [V], scaled to the supply voltage by supply / voltage.
+# The build step gives each joint forcerange +-stall torque, joint damping stall torque / no-load
+# speed (the motor's back-EMF: torque falls linearly to zero at the no-load speed) and
+# actuator_user[0] = the no-load speed (its rated speed). These figures are the single source:
+# the MJCF carries none. Sources of every figure: README.md.
+servos:
+  supply_voltage: 14.8     # [V], the voltage of the PROTO / datasheet figures
+  types:
+    MX-106:
+      {stall_torque: 10.0, no_load_speed: 5.76, voltage: 14.8,
+       source: "Wolfgang.proto MX106 maxTorque / maxVelocity; Robotis MX-106 datasheet: 10.0 N m, 55 rpm (5.76 rad/s) at 14.8 V"}
+    XH540-W270:
+      {stall_torque: 12.9, no_load_speed: 3.87, voltage: 14.8,
+       source: "Wolfgang.proto XH540 maxTorque / maxVelocity; Robotis XH540-W270 datasheet: 12.9 N m, 37 rpm (3.87 rad/s) at 14.8 V"}
+    MX-64:
+      {stall_torque: 7.3, no_load_speed: 8.17, voltage: 14.8,
+       source: "Wolfgang.proto MX64 maxTorque / maxVelocity; Robotis MX-64 datasheet: 7.3 N m, 78 rpm (8.17 rad/s) at 14.8 V"}
+  joints:
+    MX-106: [LHipYaw, LHipRoll, LHipPitch, LAnklePitch, LAnkleRoll, RHipYaw, RHipRoll, RHipPitch, RAnklePitch, RAnkleRoll]
+    XH540-W270: [LKnee, RKnee]
+    MX-64: [LShoulderPitch, LShoulderRoll, LElbow, RShoulderPitch, RShoulderRoll, RElbow, HeadPan, HeadTilt]
+
+# Control delay [ticks of 8 ms]. 0: qwalk sends each tick's targets at the start of the tick, and
+# the paper's Webots simulation (which the Table 2 figures come from) had no bus latency; the
+# robustness tests perturb it.
+control_delay: 0

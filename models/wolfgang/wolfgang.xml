@@ -10,20 +10,20 @@
   (pitched 15 deg at q = 0), so the ankle-roll axis is -x and the sole plane is z = const.
   The trunk frame is the URDF base_link / torso frame.
 
-  Servos (position actuators, kp = proportional gain [N m / rad], forcerange = stall torque):
-    MX-106     10.0 N m  5.76 rad/s  hip yaw/roll/pitch, ankle pitch/roll
-    XH540-W270 12.9 N m  3.87 rad/s  knees
-    MX-64       7.3 N m  8.17 rad/s  shoulders, elbows, head
-  MuJoCo position actuators have no speed limit. The joint damping acts as the motor's back-EMF:
-  a saturated servo cannot exceed forcerange / damping (MX-106: 10 / 1.7 = 5.9 rad/s, its rated
-  speed). The rated no-load speed of each servo is stored in actuator_user[:, 0] [rad/s].
+  Servos (position actuators, kp = proportional gain [N m / rad]), one class per type:
+    mx106  MX-106      hip yaw/roll/pitch, ankle pitch/roll
+    xh540  XH540-W270  knees
+    mx64   MX-64       shoulders, elbows, head
+  Stall torque and no-load speed of every servo come from the `servos` section of robot.yaml,
+  the single source: qwalk.robots.servos sets forcerange = stall torque, joint damping = stall
+  torque / no-load speed (the back-EMF that caps a saturated servo at its no-load speed) and
+  actuator_user[0] = the no-load speed. kp, armature and frictionloss stay here.
 
   No floor, no <option>: qwalk.robots adds the terrain and the 2 ms timestep.
   Collision: feet contype=1 conaffinity=1; every other geom contype=2 conaffinity=0.
 -->
 <mujoco model="wolfgang">
   <compiler angle="radian" autolimits="true"/>
-  <size nuser_actuator="1"/>
   <visual>
     <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5"/>
   </visual>
@@ -32,7 +32,6 @@
     <default class="wolfgang">
       <geom friction="0.5 0.005 0.0001"/>
       <site group="4" rgba="0.9 0.2 0.2 0.5"/>
-      <position forcelimited="true"/>
       <default class="body">
         <geom contype="2" conaffinity="0" rgba="0.35 0.37 0.42 1"/>
       </default>
@@ -42,18 +41,17 @@
       <default class="pressure">
         <site type="box" size="0.012 0.012 0.01" rgba="0.2 0.8 0.2 0.5"/>
       </default>
-      <!-- rated speed [rad/s] in user -->
       <default class="mx106">
-        <joint damping="1.7" armature="0.025" frictionloss="0.1"/>
-        <position kp="45" forcerange="-10 10" user="5.76"/>
+        <joint armature="0.025" frictionloss="0.1"/>
+        <position kp="45"/>
       </default>
       <default class="xh540">
-        <joint damping="1.7" armature="0.025" frictionloss="0.1"/>
-        <position kp="45" forcerange="-12.9 12.9" user="3.87"/>
+        <joint armature="0.025" frictionloss="0.1"/>
+        <position kp="45"/>
       </default>
       <default class="mx64">
-        <joint damping="0.66" armature="0.012" frictionloss="0.09"/>
-        <position kp="25.5" forcerange="-7.3 7.3" user="8.17"/>
+        <joint armature="0.012" frictionloss="0.09"/>
+        <position kp="25.5"/>
       </default>
     </default>
   </default>

@@ -9,18 +9,49 @@ field with the same contact settings in its place (the rough-ground benchmark).
 The soft contact: MuJoCo makes each contact a soft constraint with a time constant ``solref[0]``
 [s], a damping ratio ``solref[1]`` and an impedance ``d`` that grows with the penetration from
 ``solimp[0]`` at the surface to ``solimp[1]`` at ``solimp[2]`` [m] deep. A contact settles where
-its softness ``(1 - d) / d`` balances the load: with ``d`` 0.01 at the surface and 0.95 at 10 mm
+its softness ``(1 - d) / d`` balances the load: with ``d`` 0.01 at the surface and 0.95 at 7.5 mm
 the grass gives way under the first millimetres and stiffens below. MuJoCo's soft contacts set an
 acceleration, not a stiffness, so the sink hardly depends on the robot's mass.
 
+Friction that holds: the friction rows share the normal row's softness, so with the pyramidal
+cone a foot loaded well inside its friction cone still creeps (a Wolfgang foot, 7 kg on 0.199 x
+0.106 m, creeps 130 mm/s under 0.8 μ·N). The elliptic cone with ``impratio`` 100 makes friction
+100 times stiffer than the normal contact, which stays soft. Measured (MuJoCo 4.1.0, 2 ms step;
+box pushed after 0.5 s settling, speed over the last 2 of 2.5 s; cost = µs per ``mj_step`` of a
+6 s Wolfgang walk at 0.15 m/s replayed open loop, median of 7 interleaved runs in one process,
+±10 % on the shared machine; slip = load-weighted speed of the sole contact points, default gait
+at 0.2 m/s, single support):
+
+============================== =========== =========== ======== ============= ===========
+grass                          creep 0.8μN slide 1.2μN box sink cost per step slip single
+============================== =========== =========== ======== ============= ===========
+old: pyramidal                 130 mm/s    2.07 m/s    2.6 mm   18.6 µs ×1.00 0.040 m/s
+elliptic, impratio 100         0.17 mm/s   1.96 m/s    4.3 mm   22.1 µs ×1.19 0.0065 m/s
+elliptic, noslip 2             0.000 mm/s  1.96 m/s    4.3 mm   26.3 µs ×1.41 0.0070 m/s
+elliptic, impratio 100, cond 4 0.17 mm/s   1.96 m/s    4.3 mm   24.6 µs ×1.32 —
+============================== =========== =========== ======== ============= ===========
+
+(solimp width 10 mm there.) ``impratio`` 100 is chosen: it meets < 1 mm/s with the same walking
+slip as the noslip pass at less than half its extra cost, which the 1-hour recipe budget needs.
+A standing Wolfgang's soles drift 0.03 mm/s (old 0.26). Torsional friction (condim 4) adds
+another 10 % and changed nothing measurable: a flat foot has several contact points, whose sliding
+friction already resists turning; the OP3 ``best.yaml`` over-turns by the same 14-17 % at 1-2
+rad/s on the old contact, the new one and with condim 4, so that is the gait, not foot spin. The
+elliptic cone sinks deeper than the pyramidal one (whose friction rows stiffen the normal
+direction too), so the impedance width went from 10 to 7.5 mm to keep the robots' sink: the box
+now sinks 3.4 mm, creeps 0.14 mm/s at 0.8 μ·N and slides 1.96 m/s at 1.2 μ·N.
+``tests/test_terrain.py`` measures and checks creep, slide, sink and the standing drift (its
+``_pushed_box`` is the box above); ``qwalk bench --section loop`` reports ``raw_physics_us``, the
+bare ``mj_step`` cost of a control tick on this grass (one model, so no ratio).
+
 Measured sink of :data:`GRASS` (sole site below the floor surface, robot standing in its bent-knee
-pose under its own servos, after 5 s; ``tests/test_robots.py`` checks 2-5 mm):
+pose under its own servos, after 5 s; ``tests/robots/test_robots.py`` checks 2-5 mm):
 
 ========== ======== ========
 robot      mass     sink
 ========== ======== ========
-op3        3.15 kg  3.2 mm
-wolfgang   6.12 kg  3.8 mm
+op3        3.15 kg  3.5 mm
+wolfgang   6.12 kg  4.1 mm
 ========== ======== ========
 """
 
@@ -70,6 +101,10 @@ class Terrain:
         timestep: Simulation step [s].
         integrator: ``euler``, ``implicitfast``, ``implicit`` or ``rk4``.
         cone: Friction cone, ``pyramidal`` or ``elliptic``.
+        impratio: Ratio of frictional to normal constraint impedance [-] (MuJoCo ``impratio``;
+            only with the elliptic cone): above 1 the friction is stiffer than the normal contact.
+        noslip_iterations: Iterations of MuJoCo's noslip post-pass, which removes the slip the
+            soft friction constraints leave inside the cone (0: off).
         iterations: Maximum iterations of the constraint solver (Newton).
         ls_iterations: Maximum line-search iterations of the solver.
     """
@@ -84,6 +119,8 @@ class Terrain:
     timestep: float
     integrator: str
     cone: str
+    impratio: float
+    noslip_iterations: int
     iterations: int
     ls_iterations: int
 
@@ -104,6 +141,10 @@ class Terrain:
             raise ParameterError(f"integrator must be one of {sorted(_INTEGRATORS)}")
         if self.cone not in _CONES:
             raise ParameterError(f"cone must be one of {sorted(_CONES)}")
+        if self.impratio <= 0:
+            raise ParameterError(f"impratio must be positive, got {self.impratio}")
+        if self.noslip_iterations < 0:
+            raise ParameterError(f"noslip_iterations must be >= 0, got {self.noslip_iterations}")
         if self.iterations < 1 or self.ls_iterations < 1:
             raise ParameterError("iterations and ls_iterations must be at least 1")
 
@@ -116,19 +157,22 @@ GRASS = Terrain(
     friction=(0.5, 0.005, 0.0001),
     condim=3,
     # Soft grass: 20 ms time constant (10 steps), critically damped; the impedance ramps from
-    # 0.01 at the surface to 0.95 at 10 mm deep, so a standing robot sinks 3-4 mm.
+    # 0.01 at the surface to 0.95 at 7.5 mm deep, so a standing robot sinks 3.5-4 mm.
     solref=(0.02, 1.0),
-    solimp=(0.01, 0.95, 0.01, 0.5, 2.0),
+    solimp=(0.01, 0.95, 0.0075, 0.5, 2.0),
     priority=1,
     rgba=(0.22, 0.55, 0.20, 1.0),
     timestep=0.002,
     # implicitfast integrates the joint damping of the servos implicitly: stable at 2 ms for
     # small, light robots where Euler needs damping / armature tuning, at the cost of Euler.
     integrator="implicitfast",
-    # For speed: the pyramidal cone (measured 15-25 % more steps/s than elliptic) and condim 3
-    # (10-20 % more than condim 4, 30-50 % more than 6). Newton needs 1-2 iterations per step on
-    # these robots; the caps (MuJoCo's defaults: 100 / 50) only bound the worst case.
-    cone="pyramidal",
+    # Friction that holds (module docstring): the elliptic cone, with friction 100 times stiffer
+    # than the soft normal contact. noslip_iterations 2 holds as well but costs twice the extra.
+    # Newton needs 1-2 iterations per step on these robots; the caps (MuJoCo's defaults: 100 /
+    # 50) only bound the worst case.
+    cone="elliptic",
+    impratio=100.0,
+    noslip_iterations=0,
     iterations=20,
     ls_iterations=10,
 )
@@ -167,6 +211,8 @@ def add_to_spec(spec: mujoco.MjSpec, terrain: Terrain = GRASS) -> mujoco.MjSpec:
     option.timestep = terrain.timestep
     option.integrator = _INTEGRATORS[terrain.integrator]
     option.cone = _CONES[terrain.cone]
+    option.impratio = terrain.impratio
+    option.noslip_iterations = terrain.noslip_iterations
     option.solver = mujoco.mjtSolver.mjSOL_NEWTON
     option.iterations = terrain.iterations
     option.ls_iterations = terrain.ls_iterations

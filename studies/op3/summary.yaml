@@ -7,13 +7,14 @@ trials_failed: 1
 wall_hours: 1.5269599480555556
 best_trial: 389
 max_speeds:
-  forward: 0.4127
-  backward: 0.408
-  sideward: 0.1661
-  turn: 3.5465
+  forward: 0.4441
+  backward: 0.276
+  sideward: 0.1819
+  turn: 2.9726
 best_commands:
-  forward: 0.45
-  backward: 0.45
-  sideward: 0.125
-  turn: 3.25
-scalarized: 1.8623
+  forward: 0.4
+  backward: 0.2
+  sideward: 0.15
+  turn: 2.75
+scalarized: 1.6785
+note: ''

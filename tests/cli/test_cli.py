@@ -100,6 +100,26 @@ def test_walk_reports_distance_and_speed(capsys: pytest.CaptureFixture[str]) -> 
     report = json.loads(capsys.readouterr().out)
     assert report["fell"] is False
     assert report["displacement"][0] > 0.4
+    figures = report["plausibility"]
+    assert 0.0 <= figures["slip_single"] < 0.05
+    assert figures["seconds"] == pytest.approx(4.0)
+    assert {"slip_double", "slide_per_stance", "over_speed_share", "flight_share"} <= set(figures)
+
+
+def test_walk_prints_the_plausibility_figures(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["walk", "--cmd", "0.2", "0", "0", "--seconds", "2"]) == 0
+    out = capsys.readouterr().out
+    assert "stance slip" in out and "over rated speed" in out
+
+
+def test_evaluate_json_has_the_figures_per_direction(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["evaluate", "--protocol", "fast", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert set(result["plausibility"]) == {"standing", "forward", "backward", "sideward", "turn"}
+    forward = result["plausibility"]["forward"]
+    assert forward["slip_stance"] <= 0.05, "the best run counts, so it is not skating"
+    assert forward["seconds"] == pytest.approx(10.0)
+    assert all(run["plausibility"] is not None for run in result["runs"])
 
 
 @pytest.mark.slow
@@ -107,6 +127,7 @@ def test_evaluate_prints_the_table_with_the_paper_value(capsys: pytest.CaptureFi
     assert main(["evaluate", "--protocol", "fast"]) == 0
     out = capsys.readouterr().out
     assert "forward" in out and "0.48" in out, "Table 2's Wolfgang forward speed is shown"
+    assert "plausibility of the best run" in out and "standing" in out
 
 
 def test_plot_writes_a_png(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:

@@ -205,21 +205,22 @@ def test_footstep_replan_answers_a_push_in_the_step_under_way(wolfgang) -> None:
     params = wolfgang.default_params
     planned = 0.2 * 0.5 / params.freq * params.x_speed_multiplier + params.x_bias
     # Without the feed-forward: it lands the swing foot a few ticks earlier, so that the phase
-    # reset ends the step a few millimetres short of its plan.
+    # reset ends the step a few millimetres short of its plan (the servos' speed limit decides
+    # by how much).
     no_lead = StabilizerConfig().replace({"feedforward.active": False})
     late, replans_off = _steps_after_a_push(wolfgang, no_lead.replace({"footstep.replan": False}))
     early, replans = _steps_after_a_push(wolfgang, no_lead)
     assert replans_off == 0 and replans > 0
-    # Without the replan the step under way lands where it was planned before the push and only
+    # Without the replan the step under way is no longer than planned before the push and only
     # the next one is lengthened; with it, the step under way already goes further.
-    assert late[0] == pytest.approx(planned, abs=1e-3)
+    assert planned - 0.01 < late[0] <= planned + 1e-3
     assert late[1] > planned + 0.02
-    assert early[0] > planned + 0.01
+    assert early[0] > late[0] + 0.01
 
 
 @pytest.mark.slow
 def test_stabilization_survives_larger_sideways_pushes(wolfgang) -> None:
-    result = push_benchmark(wolfgang, trials=2, directions=("side",), resolution=0.2)
+    result = push_benchmark(wolfgang, trials=6, directions=("side",), resolution=0.2)
     side = result["impulse"]["side"]
     assert side["on"] > side["off"] > 0.0
 
@@ -298,18 +299,24 @@ def test_the_flying_foot_is_levelled_against_forward_tips_at_once(tip, levelled)
 
 
 def test_feed_forward_leads_the_sagittal_joints_by_the_servo_lag(wolfgang) -> None:
-    stabilizer = Stabilizer(StabilizerConfig(), wolfgang)
+    stabilizer = Stabilizer(StabilizerConfig().replace({"feedforward.active": True}), wolfgang)
     first = np.zeros(len(wolfgang.actuator_joints))
     assert stabilizer.feed_forward(first, DT) is first  # nothing to lead on the first tick
     second = first + 0.01
     sent = stabilizer.feed_forward(second, DT)
-    # Wolfgang's leg servos: damping 1.7 N·m·s/rad over kp 45 N·m/rad; gain 0.25.
-    lead = 0.25 * (1.7 / 45.0) * 0.01 / DT
+    # The servo lag of each joint is its back-EMF damping over its kp (Wolfgang: kp 45 N·m/rad,
+    # damping 10 / 5.76 at the MX-106 hips and ankles, 12.9 / 3.87 at the XH540 knees); gain 0.25.
+    model = wolfgang.make_model()
+    sagittal = [f"{side}{joint}" for side in "LR" for joint in ("HipPitch", "Knee", "AnklePitch")]
     led = {wolfgang.actuator_joints[i] for i in np.flatnonzero(sent != second)}
-    assert led == {
-        f"{side}{joint}" for side in "LR" for joint in ("HipPitch", "Knee", "AnklePitch")
-    }
-    np.testing.assert_allclose(sent[sent != second] - second[sent != second], lead)
+    assert led == set(sagittal)
+    for name in sagittal:
+        i = wolfgang.actuator_joints.index(name)
+        damping = model.dof_damping[model.jnt_dofadr[model.joint(name).id]]
+        lead = 0.25 * damping / model.actuator_gainprm[i, 0] * 0.01 / DT
+        assert sent[i] - second[i] == pytest.approx(lead)
+    knee, hip = (wolfgang.actuator_joints.index(n) for n in ("LKnee", "LHipPitch"))
+    assert sent[knee] - second[knee] > 1.5 * (sent[hip] - second[hip])
     off = Stabilizer(StabilizerConfig().replace({"feedforward.active": False}), wolfgang)
     off.feed_forward(first, DT)
     assert off.feed_forward(second, DT) is second
@@ -334,7 +341,9 @@ def _sagittal_tracking_error(robot, config: StabilizerConfig) -> float:
 
 
 def test_feed_forward_makes_the_legs_follow_their_targets_closer(wolfgang) -> None:
-    with_lead = _sagittal_tracking_error(wolfgang, StabilizerConfig())
+    with_lead = _sagittal_tracking_error(
+        wolfgang, StabilizerConfig().replace({"feedforward.active": True})
+    )
     without = _sagittal_tracking_error(
         wolfgang, StabilizerConfig().replace({"feedforward.active": False})
     )

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import re
-import shutil
 from pathlib import Path
 
 import pytest
@@ -54,7 +53,8 @@ def test_same_parameters_and_seed_give_the_same_numbers() -> None:
 
 
 def test_a_set_that_falls_at_once_scores_zero_quickly() -> None:
-    leaning_back = WOLFGANG.default_params.replace(trunk_pitch=-0.5)
+    # Trunk pitched back and shifted behind the feet: the robot tips over while standing.
+    leaning_back = WOLFGANG.default_params.replace(trunk_pitch=-0.5, trunk_x_offset=-0.05)
     result = evaluate(WOLFGANG, leaning_back, protocol="paper")
     assert not result.standing
     assert result.reason.startswith("not standing: fell")
@@ -80,15 +80,17 @@ def test_runs_record_commanded_achieved_and_drift() -> None:
 
 
 def test_a_diverging_simulation_counts_as_a_fall_and_never_raises(tmp_path: Path) -> None:
-    # Servos a million times too stiff for a 2 ms step: MuJoCo's integration blows up.
+    # Servos a million times too stiff and strong for a 2 ms step: the integration blows up (or
+    # the robot is thrown over). The servos' torque comes from robot.yaml's stall torques.
     source = MODELS / "wolfgang"
     xml = (source / "wolfgang.xml").read_text()
-    stiff = re.sub(
-        r'kp="([0-9.]+)" forcerange="-([0-9.]+) ([0-9.]+)"', 'kp="4.5e7" forcerange="-1e7 1e7"', xml
-    )
+    stiff = re.sub(r'kp="[0-9.]+"', 'kp="4.5e7"', xml)
     assert stiff != xml
     (tmp_path / "wolfgang.xml").write_text(stiff)
-    shutil.copy(source / "robot.yaml", tmp_path / "robot.yaml")
+    meta = (source / "robot.yaml").read_text()
+    (tmp_path / "robot.yaml").write_text(
+        re.sub(r"stall_torque: [0-9.]+", "stall_torque: 10000000.0", meta)
+    )
     unstable = load_robot(tmp_path)
     result = evaluate(unstable, unstable.default_params, protocol="fast")
     assert result.scalarized == 0.0

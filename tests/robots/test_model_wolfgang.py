@@ -1,4 +1,6 @@
-"""The project's own MJCF of the Wolfgang-OP: structure, figures, sensors and standing."""
+"""The project's own MJCF of the Wolfgang-OP: structure, figures, sensors and standing.
+
+The model is the MJCF as ``qwalk.robots`` builds it (with the servo figures of ``robot.yaml``)."""
 
 from __future__ import annotations
 
@@ -7,6 +9,8 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
+
+from qwalk.robots import load_robot
 
 MODEL_DIR = Path(__file__).resolve().parents[2] / "models" / "wolfgang"
 MODEL_XML = MODEL_DIR / "wolfgang.xml"
@@ -20,7 +24,13 @@ OTHER_JOINTS = [f"{s}{j}" for s in "LR" for j in ("ShoulderPitch", "ShoulderRoll
     "HeadPan",
     "HeadTilt",
 ]
-# servo stall torque [N m] by joint, from the URDF/PROTO effort limits
+# servo stall torque [N m] and no-load speed [rad/s] by joint, from the PROTO maxTorque/maxVelocity
+SPEED = {
+    **{j: 5.76 for j in LEG_JOINTS},
+    "LKnee": 3.87,
+    "RKnee": 3.87,
+    **{j: 8.17 for j in OTHER_JOINTS},
+}
 FORCE = {
     **{f"{s}{j}": 10.0 for s in "LR" for j in ("HipYaw", "HipRoll", "HipPitch")},
     **{f"{s}{j}": 10.0 for s in "LR" for j in ("AnklePitch", "AnkleRoll")},
@@ -39,7 +49,7 @@ PRESSURE = [f"{f}_pressure_{c}" for f in "lr" for c in ("lf", "lb", "rf", "rb")]
 
 @pytest.fixture(scope="module")
 def model() -> mujoco.MjModel:
-    return mujoco.MjModel.from_xml_path(str(MODEL_XML))
+    return load_robot("wolfgang").make_spec().compile()
 
 
 @pytest.fixture(scope="module")
@@ -83,10 +93,20 @@ def test_actuators(model):
         a = model.actuator(name)
         assert model.joint(int(a.trnid[0])).name == name
         assert a.forcerange == pytest.approx([-force, force])
+        assert a.user[0] == pytest.approx(SPEED[name])
+        assert model.joint(name).damping[0] == pytest.approx(force / SPEED[name])
         assert a.ctrlrange == pytest.approx(model.joint(name).range)
         kp = a.gainprm[0]
         assert 20.0 <= kp <= 60.0
         assert a.biasprm[1] == pytest.approx(-kp)  # position servo
+
+
+def test_the_mjcf_carries_no_servo_figures():
+    # robot.yaml is the single source of stall torques and speeds.
+    spec = mujoco.MjSpec.from_file(str(MODEL_XML))
+    assert all(joint.damping[0] == 0.0 for joint in spec.joints)
+    assert all(a.forcelimited != mujoco.mjtLimited.mjLIMITED_TRUE for a in spec.actuators)
+    assert spec.nuser_actuator in (0, -1)
 
 
 def test_mass(model):
@@ -191,7 +211,7 @@ def _roll_pitch(quat) -> tuple[float, float]:
 
 
 def test_stands_on_plane_with_own_servos():
-    spec = mujoco.MjSpec.from_file(str(MODEL_XML))
+    spec = load_robot("wolfgang").make_spec()
     spec.worldbody.add_geom(
         name="floor",
         type=mujoco.mjtGeom.mjGEOM_PLANE,

@@ -231,7 +231,60 @@ def test_servos_come_from_the_urdf_limits(bipeds: dict[str, Robot]) -> None:
     joint = model.joint("l_knee")
     assert joint.damping[0] == pytest.approx(EFFORT / VELOCITY)
     assert joint.armature[0] == pytest.approx(ARMATURE_PER_TORQUE * EFFORT)
+    assert knee.user[0] == pytest.approx(VELOCITY)
     assert model.actuator("l_shoulder").forcerange == pytest.approx((-ARM_EFFORT, ARM_EFFORT))
+    assert bipeds["biped"].rated_speeds == {
+        name: VELOCITY for name in bipeds["biped"].actuator_joints
+    }
+
+
+def test_a_urdf_velocity_limit_is_the_servo_no_load_speed(tmp_path: Path) -> None:
+    knee_limit = f'<limit lower="0.0" upper="2.5" effort="{EFFORT}" velocity="{VELOCITY}"/>'
+    text = biped_urdf()
+    assert text.count(knee_limit) == 2
+    # The left knee: 4 rad/s, and a URDF damping above effort / velocity that the servo model
+    # replaces (kept, it would cap the knee at 6 / 2 = 3 rad/s).
+    slow = '<limit lower="0.0" upper="2.5" effort="6.0" velocity="4.0"/><dynamics damping="2.0"/>'
+    robot = load_robot(write(tmp_path, text.replace(knee_limit, slow, 1)))
+    model = robot.make_model()
+    knee = model.actuator("l_knee")
+    assert knee.forcerange == pytest.approx((-6.0, 6.0))
+    assert model.joint("l_knee").damping[0] == pytest.approx(6.0 / 4.0)
+    assert knee.user[0] == pytest.approx(4.0) and robot.rated_speeds["l_knee"] == 4.0
+    assert robot.rated_speeds["r_knee"] == VELOCITY
+    # In the air (trunk fixed, no gravity) the knee driven to its far limit runs at 4 rad/s.
+    spec = robot.make_spec()
+    for joint in list(spec.body(robot.trunk_body).joints):
+        spec.delete(joint)
+    spec.option.gravity = [0.0, 0.0, 0.0]
+    air = spec.compile()
+    data = mujoco.MjData(air)
+    data.ctrl[air.actuator("l_knee").id] = 2.5
+    speeds = []
+    for _ in range(250):  # 0.5 s
+        mujoco.mj_step(air, data)
+        speeds.append(data.qvel[air.joint("l_knee").dofadr[0]])
+    assert max(speeds) == pytest.approx(4.0, rel=0.05)
+
+
+def test_override_effort_and_velocity(tmp_path: Path) -> None:
+    urdf = write(tmp_path, biped_urdf())
+    (tmp_path / "robot.urdf.yaml").write_text("velocity: {l_knee: 3.0}\neffort: 5.0\n")
+    robot = load_robot(urdf)
+    model = robot.make_model()
+    assert robot.rated_speeds["l_knee"] == 3.0 and robot.rated_speeds["r_knee"] == VELOCITY
+    assert model.actuator("l_knee").forcerange == pytest.approx((-5.0, 5.0))
+    assert model.joint("l_knee").damping[0] == pytest.approx(5.0 / 3.0)
+    assert model.actuator("l_knee").gainprm[0] == pytest.approx(5.0 / SERVO_SATURATION_ERROR)
+
+
+def test_a_zero_effort_override_is_one_line(tmp_path: Path) -> None:
+    urdf = write(tmp_path, biped_urdf())
+    (tmp_path / "robot.urdf.yaml").write_text("effort: {l_knee: 0.0}\n")
+    with pytest.raises(
+        RobotError, match=r"^robot 'biped': servo type 'l_knee': stall_torque must be > 0, got 0.0$"
+    ):
+        load_robot(urdf)
 
 
 def test_mesh_collisions_become_primitives(bipeds: dict[str, Robot]) -> None:

@@ -9,12 +9,36 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
-from qwalk.evaluation import DIRECTIONS, EvaluationResult
+from qwalk.evaluation import DIRECTIONS, EvaluationResult, RunRecord
 from qwalk.optimize import TABLE2, StudyConfig
 from qwalk.optimize import Progress as StudyProgress
 from qwalk.robots import Robot
 
 UNITS = {"forward": "m/s", "backward": "m/s", "sideward": "m/s", "turn": "rad/s"}
+
+
+PLAUSIBILITY_COLUMNS = (
+    "slip single / double [m/s]",
+    "slide [cm]",
+    "> rated speed",
+    "at torque limit",
+    "flight",
+)
+"""Columns of the plausibility figures of a direction's best run."""
+
+
+def plausibility_cells(run: RunRecord | None) -> tuple[str, ...]:
+    """The :data:`PLAUSIBILITY_COLUMNS` of ``run`` ("-" without figures)."""
+    figures = run.plausibility if run else None
+    if figures is None:
+        return ("-",) * len(PLAUSIBILITY_COLUMNS)
+    return (
+        f"{figures.slip_single:.3f} / {figures.slip_double:.3f}",
+        f"{figures.slide_per_stance:.2f}",
+        f"{figures.over_speed_share:.0%} (peak {figures.peak_speed_ratio:.2f}x)",
+        f"{figures.torque_limit_share:.0%}",
+        f"{figures.flight_share:.0%}",
+    )
 
 
 def evaluation_table(robot: Robot, result: EvaluationResult) -> Table:
@@ -45,6 +69,21 @@ def evaluation_table(robot: Robot, result: EvaluationResult) -> Table:
     status = "standing" if result.standing else result.reason
     table.caption = (
         f"{status}; {result.sim_seconds:.0f} s simulated in {result.wall_seconds:.1f} s wall"
+    )
+    return table
+
+
+def plausibility_table(robot: Robot, result: EvaluationResult) -> Table:
+    """Per direction (and the standing test): the plausibility figures of the best run."""
+    table = Table(title=f"{robot.name}: plausibility of the best run per direction")
+    for column in ("run", *PLAUSIBILITY_COLUMNS):
+        table.add_column(column)
+    for name in ("standing", *DIRECTIONS):
+        best = result.best_run(name)
+        label = f"{name} {best.commanded:.3g}" if best and name != "standing" else name
+        table.add_row(label, *plausibility_cells(best))
+    table.caption = (
+        "over each run's ramp; slip = load-weighted speed of the loaded soles' contact points"
     )
     return table
 

@@ -32,10 +32,13 @@ class FeedForwardConfig:
     sagittal plane, where the steps after a push from the front or behind are made) get it.
 
     Attributes:
-        active: apply the feed-forward. Default on: it makes the sagittal leg joints follow
-            their targets closer in the normal walk as well (the mean tracking error falls by
-            18 %), and from behind (seeds 100-119) gain 0.5 survived 3.51 against 3.36 N·s on
-            average and no less from the front and the side.
+        active: apply the feed-forward. Default off since the servo model gives every joint
+            the back-EMF damping of its own motor (Wolfgang's knees 3.33 instead of 1.7
+            N·m·s/rad): the lead the knees now get makes push recovery worse, not better
+            (Wolfgang at 0.2 m/s, 6 seeded trials, impulse survived in all: side 1.13 on against
+            2.06 N·s off, front 1.13 against 1.50, back 3.23 against 3.09). Before that change
+            it cut the sagittal tracking error by 18 % and gain 0.5 survived 3.51 against 3.36
+            N·s from behind (seeds 100-119); a search on the realistic model has to set it anew.
         gain: fraction of the lag sent ahead [0, 2]. Default 0.25 (the second search of
             :class:`FootstepConfig`). The first search, free to choose, went to 0.9, which
             reached 3.30 N·s from behind but doubles the normal walk's pitch rate (1.19 against
@@ -46,7 +49,7 @@ class FeedForwardConfig:
             lagging, and leading them changes it.
     """
 
-    active: bool = True
+    active: bool = False
     gain: float = 0.25
 
     def __post_init__(self) -> None:

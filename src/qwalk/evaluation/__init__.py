@@ -4,13 +4,16 @@ report, and the push and rough-ground benchmarks.
 May import everything below it (``qwalk.envs`` and down); never Optuna, ``qwalk.optimize`` or the
 CLI.
 
-Modules: ``protocol`` (the trial protocol, :func:`evaluate`), ``walk`` (one walk with a report,
-:func:`run_walk`), ``search`` (what the stabilizer benchmarks share), ``push`` (push recovery),
-``rough_ground`` (walking over a bumpy height field), ``tuning`` (the PID gain search).
+Modules: ``plausibility`` (slip, servo and flight figures of a run from its sensor rows),
+``runner`` (``TrialRunner``, the simulation of protocol runs, and ``ProtocolConfig``),
+``protocol`` (the trial protocol, :func:`evaluate`, the skating rule), ``walk`` (one walk with a
+report, :func:`run_walk`), ``search`` (what the stabilizer benchmarks share), ``push`` (push
+recovery), ``rough_ground`` (walking over a bumpy height field), ``tuning`` (the PID gain search).
 """
 
 from __future__ import annotations
 
+from qwalk.evaluation.plausibility import Plausibility, plausibility
 from qwalk.evaluation.protocol import (
     DIRECTIONS,
     PROTOCOLS,
@@ -52,12 +55,14 @@ __all__ = [
     "PUSH_DIRECTIONS",
     "PUSH_DURATION",
     "EvaluationResult",
+    "Plausibility",
     "ProtocolConfig",
     "RunRecord",
     "WalkReport",
     "evaluate",
     "grass_heightfield",
     "make_heightfield_model",
+    "plausibility",
     "push_benchmark",
     "push_survived",
     "push_table",

@@ -22,6 +22,7 @@ from qwalk.errors import QwalkError
 from qwalk.evaluation.push import PUSH_COMMAND
 from qwalk.gait import WalkParams
 from qwalk.robots import Robot
+from qwalk.robots.sensors import add_plausibility_sensors
 from qwalk.terrain import GRASS, MIN_FIELD_HEIGHT, Terrain, add_heightfield, add_to_spec
 
 __all__ = [
@@ -98,6 +99,7 @@ def make_heightfield_model(
     add_heightfield(
         spec, heights, extent=FIELD_EXTENT, height=bump_height, base=FIELD_BASE, terrain=terrain
     )
+    add_plausibility_sensors(spec, robot.sole_sites, robot.leg_joints)
     return spec.compile()
 
 

@@ -1,7 +1,8 @@
 """One walk in MuJoCo under the `WalkController`: distance, speed, fall, timing, optional video.
 
 This is what ``qwalk walk`` runs. The robot starts standing (``QuinticWalkEnv.reset``), the
-command is held for the whole run, and the run ends early if the robot falls.
+command is held for the whole run, and the run ends early if the robot falls. The report carries
+the walk's plausibility figures (:mod:`qwalk.evaluation.plausibility`) over every tick walked.
 """
 
 from __future__ import annotations
@@ -15,8 +16,10 @@ from typing import Any, NamedTuple
 from qwalk.control import StabilizerConfig, WalkController
 from qwalk.envs.quintic_walk import QuinticWalkEnv
 from qwalk.errors import QwalkError
+from qwalk.evaluation.plausibility import Plausibility, RunRows
 from qwalk.gait import WalkParams
 from qwalk.robots import Robot, load_robot
+from qwalk.robots.sensors import PlausibilitySensors
 
 __all__ = ["WalkReport", "run_walk"]
 
@@ -49,6 +52,7 @@ class WalkReport:
         ik_us: Mean wall time of the IK per tick [µs].
         physics_us: Mean wall time of ``env.step`` (physics substeps, observation) per tick [µs].
         video: Path of the MP4 written, or None.
+        plausibility: Slip, servo and flight figures of the walk (None: no tick walked).
     """
 
     robot: str
@@ -67,6 +71,7 @@ class WalkReport:
     ik_us: float
     physics_us: float
     video: str | None = None
+    plausibility: Plausibility | None = None
 
     @property
     def real_time_factor(self) -> float:
@@ -93,6 +98,8 @@ class WalkReport:
             f"  {self.real_time_factor:.1f}x real time; per tick: engine {self.engine_us:.0f} µs, "
             f"IK {self.ik_us:.0f} µs, physics {self.physics_us:.0f} µs",
         ]
+        if self.plausibility is not None:
+            lines.extend(plausibility_lines(self.plausibility))
         if self.video:
             lines.append(f"  video: {self.video}")
         return "\n".join(lines)
@@ -137,8 +144,7 @@ def run_walk(
             writer.close()
     sim_time = walked.ticks * env.dt
     dx, dy = (walked.info["base_pos"] - start["base_pos"])[:2]
-    start_yaw = start["base_rpy"][2]
-    cos_yaw, sin_yaw = math.cos(start_yaw), math.sin(start_yaw)
+    cos_yaw, sin_yaw = math.cos(start["base_rpy"][2]), math.sin(start["base_rpy"][2])
     forward, left = cos_yaw * dx + sin_yaw * dy, -sin_yaw * dx + cos_yaw * dy
     return WalkReport(
         robot=robot.name,
@@ -157,7 +163,20 @@ def run_walk(
         ik_us=walked.ik_s / walked.ticks * _US_PER_S,
         physics_us=walked.physics_s / walked.ticks * _US_PER_S,
         video=None if video is None else str(video),
+        plausibility=walked.rows.figures(),
     )
+
+
+def plausibility_lines(figures: Plausibility) -> list[str]:
+    """The figures of a walk or run as two indented lines of text."""
+    return [
+        f"  stance slip {figures.slip_stance:.3f} m/s (single {figures.slip_single:.3f}, "
+        f"double {figures.slip_double:.3f}), slide {figures.slide_per_stance:.2f} cm per stance "
+        f"({figures.stances}), flight {figures.flight_share:.1%}",
+        f"  leg joints over rated speed {figures.over_speed_share:.1%} of ticks "
+        f"(peak {figures.peak_speed_ratio:.2f}x rated), at torque limit "
+        f"{figures.torque_limit_share:.1%}",
+    ]
 
 
 class _Walked(NamedTuple):
@@ -172,6 +191,8 @@ class _Walked(NamedTuple):
     """Wall time of the walk engine [s]; ``ik_s`` and ``physics_s`` likewise."""
     ik_s: float
     physics_s: float
+    rows: RunRows
+    """The plausibility sensors' rows of every tick."""
 
 
 def _walk(
@@ -188,6 +209,7 @@ def _walk(
     """
     frame_every = max(1, round(1.0 / (VIDEO_FPS * env.dt)))
     yaw_total, last_yaw = 0.0, info["base_rpy"][2]
+    rows = RunRows(PlausibilitySensors.from_model(env.model), env.dt)
     engine_s = ik_s = physics_s = 0.0
     ticks, fell = 0, False
     while ticks < n_ticks and not fell:
@@ -196,6 +218,7 @@ def _walk(
         start = time.perf_counter()
         obs, _, fell, _, info = env.step(action)
         physics_s += time.perf_counter() - start
+        rows.add(env.data.sensordata[None].copy(), env.data.qvel[None].copy())
         engine_s += controller.engine_us / _US_PER_S
         ik_s += controller.ik_us / _US_PER_S
         yaw = info["base_rpy"][2]
@@ -203,7 +226,7 @@ def _walk(
         last_yaw = yaw
         if writer is not None and ticks % frame_every == 0:
             writer.append_data(env.render())
-    return _Walked(ticks, fell, info, yaw_total, engine_s, ik_s, physics_s)
+    return _Walked(ticks, fell, info, yaw_total, engine_s, ik_s, physics_s, rows)
 
 
 def _video_writer(path: str | Path):  # type: ignore[no-untyped-def]

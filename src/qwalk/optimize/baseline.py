@@ -69,8 +69,9 @@ class Summary:
 
 
 def write_baseline(robot_name: str, study_name: str, storage: str, out: Path) -> Summary:
-    """Write ``out``: the best of the top Pareto trials by the paper's protocol, its summary, the
-    Pareto front as CSV and the plots."""
+    """Write ``out``: the best of the top Pareto trials by the paper's protocol (among those that
+    walk in all four directions under it, if any do), its summary, the Pareto front as CSV and
+    the plots."""
     robot = load_robot(robot_name)
     study = load_existing_study(study_name, storage)
     candidates = _candidates(study.best_trials, trial_scalarized) or [best_trial(study)]
@@ -78,7 +79,12 @@ def write_baseline(robot_name: str, study_name: str, storage: str, out: Path) ->
     for trial in candidates:
         params = trial_params(trial, robot)
         scored.append((evaluate(robot, params, protocol="paper"), trial, params))
-    result, best, params = max(scored, key=lambda entry: entry[0].scalarized)
+    # The same rule again on the evaluation: a candidate that walked every way in its study may
+    # not under today's model (a gait that skated forward before the contact held).
+    result, best, params = max(
+        scored,
+        key=lambda entry: (all(v > 0.0 for v in entry[0].max_speeds.values()), entry[0].scalarized),
+    )
     out.mkdir(parents=True, exist_ok=True)
     params.to_yaml(out / "best.yaml")
     trials = study.get_trials(deepcopy=False)

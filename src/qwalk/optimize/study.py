@@ -28,7 +28,14 @@ from optuna.study import Study, StudyDirection
 from optuna.trial import FrozenTrial, TrialState
 
 from qwalk.errors import QwalkError
-from qwalk.evaluation import DIRECTIONS, PROTOCOLS, EvaluationResult, evaluate, scalarize
+from qwalk.evaluation import (
+    DIRECTIONS,
+    PROTOCOLS,
+    EvaluationResult,
+    Plausibility,
+    evaluate,
+    scalarize,
+)
 from qwalk.gait import WalkParams
 from qwalk.robots import Robot, load_robot
 
@@ -292,10 +299,24 @@ def _store_details(trial: optuna.Trial, params: WalkParams, result: EvaluationRe
                     "sideways_drift": round(run.sideways_drift, 4),
                     "yaw_drift": round(run.yaw_drift, 4),
                     "reason": run.reason,
+                    "plausibility": _rounded(run.plausibility),
                 }
                 for run in runs
             ],
         )
+    for name in ("standing", *DIRECTIONS):
+        best = result.best_run(name)
+        trial.set_user_attr(f"{name}_plausibility", _rounded(best and best.plausibility))
+
+
+def _rounded(figures: Plausibility | None) -> dict[str, float] | None:
+    """Plausibility figures for a user attribute, 4 significant digits (None stays None)."""
+    if figures is None:
+        return None
+    return {
+        name: value if isinstance(value, int) else float(f"{value:.4g}")
+        for name, value in figures.to_dict().items()
+    }
 
 
 def fail_orphaned_trials(study: Study) -> list[int]:

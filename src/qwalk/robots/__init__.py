@@ -4,10 +4,12 @@ derived default parameters and search space.
 May import ``qwalk.gait`` and ``qwalk.kinematics`` (to derive what a robot can reach), never
 ``qwalk.control`` or anything above it.
 
-Modules, bottom-up (each imports only those before it): ``build`` (the MjSpec build steps and
+Modules, bottom-up (each imports only those before it): ``servos`` (the servo model:
+``ServoSpec``, ``ServoModel`` and their build steps), ``build`` (the MjSpec build steps and
 their inputs), ``robot`` (the ``Robot`` type, search-space rules, the final check of every
 loader), ``derive`` (defaults and search ranges from the kinematics), ``urdf`` (the URDF import),
-``registry`` (the built-in robots, ``robot.yaml`` and :func:`load_robot`).
+``registry`` (the built-in robots, ``robot.yaml`` and :func:`load_robot`); ``sensors`` (the
+plausibility sensors every model gets with its floor: foot contacts and leg actuator forces).
 """
 
 from __future__ import annotations
@@ -22,21 +24,29 @@ from qwalk.robots.derive import (
 )
 from qwalk.robots.registry import list_robots, load_robot, models_dir
 from qwalk.robots.robot import COMMON_SEARCH_SPACE, ROBOT_SEARCH_KEYS, Robot
+from qwalk.robots.sensors import PlausibilitySensors, add_plausibility_sensors
+from qwalk.robots.servos import CONTROL_PERIOD, ServoModel, ServoSpec, fill_control_history
 from qwalk.robots.urdf import ARMATURE_PER_TORQUE, SERVO_SATURATION_ERROR, load_urdf_robot
 
 __all__ = [
     "ARMATURE_PER_TORQUE",
     "COMMON_SEARCH_SPACE",
+    "CONTROL_PERIOD",
     "DEFAULT_FOOT_RISE_RATIO",
     "DEFAULT_HEIGHT_RATIO",
     "PRESSURE_CORNERS",
     "ROBOT_SEARCH_KEYS",
     "SERVO_SATURATION_ERROR",
     "ModelSource",
+    "PlausibilitySensors",
     "Robot",
+    "ServoModel",
+    "ServoSpec",
     "SiteSpec",
+    "add_plausibility_sensors",
     "derive_default_params",
     "derive_search_space",
+    "fill_control_history",
     "list_robots",
     "load_robot",
     "load_urdf_robot",

@@ -9,11 +9,13 @@ Every model goes through the same steps when its spec is made (:meth:`Robot.make
 3. ``add_sites``: add the sites a model lacks (sole, IMU), each ``{body, pos, quat}``.
 4. ``joint_limits``: set joint ranges ``[lo, hi]`` [rad] and clip the position servos' control
    ranges to them.
-5. Give the trunk body a free joint if it has none.
-6. Collision groups of ``docs/ARCHITECTURE.md``: the geoms of the foot bodies (those that carry the
+5. ``servos``: the servo model of :mod:`qwalk.robots.servos` (force range, joint damping and rated
+   speed of every joint it covers); ``control_delay``: the actuators' delay in control ticks.
+6. Give the trunk body a free joint if it has none.
+7. Collision groups of ``docs/ARCHITECTURE.md``: the geoms of the foot bodies (those that carry the
    sole sites) get ``contype=1 conaffinity=1``, every other colliding geom ``contype=2
    conaffinity=0``; visual-only geoms stay out of collisions.
-7. Sensors: whatever of ``imu_quat`` / ``imu_gyro`` / ``imu_acc`` (on the IMU site) and the four
+8. Sensors: whatever of ``imu_quat`` / ``imu_gyro`` / ``imu_acc`` (on the IMU site) and the four
    corner touch sensors per foot ``{l,r}_pressure_{lf,lb,rf,rb}`` is missing is added. A touch
    sensor sums the normal forces of the foot contacts inside a box site covering one quarter of the
    sole (from the sole site and ``foot_size``), 1 cm above and below the sole plane.
@@ -31,6 +33,7 @@ import numpy as np
 
 from qwalk.errors import RobotError
 from qwalk.geometry import SIDES, quat_from_matrix
+from qwalk.robots.servos import ServoModel, apply_control_delay, apply_servos, fit_delay_history
 
 __all__ = [
     "IMU_SENSORS",
@@ -109,6 +112,8 @@ class ModelSource:
         strip_visual_meshes: Delete the visual-only mesh geoms and the unused meshes.
         add_sites: Sites to add.
         joint_limits: Joint name -> (lo, hi) [rad] range to set.
+        servos: The servo model applied to the joints it covers (None: the MJCF's own figures).
+        control_delay: Control delay [ticks of :data:`~qwalk.robots.servos.CONTROL_PERIOD`].
     """
 
     path: Path
@@ -116,6 +121,8 @@ class ModelSource:
     strip_visual_meshes: bool = False
     add_sites: tuple[SiteSpec, ...] = ()
     joint_limits: dict[str, tuple[float, float]] = field(default_factory=dict)
+    servos: ServoModel | None = None
+    control_delay: int = 0
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -129,11 +136,12 @@ class SensorLayout:
 
 
 def compile_spec(spec: mujoco.MjSpec, name: str) -> mujoco.MjModel:
-    """The compiled model of robot ``name``'s spec.
+    """The compiled model of robot ``name``'s spec (delay histories fitted to its timestep).
 
     Raises:
         RobotError: MuJoCo cannot compile it (its message follows).
     """
+    fit_delay_history(spec)
     try:
         return spec.compile()
     except ValueError as error:
@@ -141,12 +149,15 @@ def compile_spec(spec: mujoco.MjSpec, name: str) -> mujoco.MjModel:
 
 
 def build_spec(source: ModelSource, layout: SensorLayout) -> mujoco.MjSpec:
-    """The spec of ``source`` after the seven steps of the module docstring (no floor)."""
+    """The spec of ``source`` after the steps of the module docstring (no floor)."""
     spec = _read_spec(source)
     if source.strip_visual_meshes:
         _strip_visual_meshes(spec)
     _add_sites(spec, source)
     _set_joint_limits(spec, source)
+    if source.servos is not None:
+        apply_servos(spec, source.servos)
+    apply_control_delay(spec, source.control_delay)
     if spec.worldbody.geoms:
         raise RobotError(
             f"{source.path}: the MJCF has geoms on the world body (a floor?); "

@@ -19,6 +19,7 @@ from qwalk.gait import WalkParams
 from qwalk.geometry import SIDES
 from qwalk.robots.build import ModelSource, SiteSpec, pressure_sensor_names
 from qwalk.robots.robot import ROBOT_SEARCH_KEYS, Robot, finalize_robot, merge_search_space
+from qwalk.robots.servos import parse_control_delay, parse_servos
 from qwalk.robots.urdf import load_urdf_robot
 
 __all__ = ["list_robots", "load_robot", "models_dir"]
@@ -40,7 +41,7 @@ _YAML_REQUIRED = (
     "ik_seed",
     "search_space",
 )
-_YAML_OPTIONAL = ("default_params", "add_sites", "joint_limits")
+_YAML_OPTIONAL = ("default_params", "add_sites", "joint_limits", "servos", "control_delay")
 _MODEL_KEYS = ("file", "package", "path", "extra", "distribution", "strip_visual_meshes")
 
 
@@ -120,6 +121,8 @@ def _load(meta_path: Path, *, mjcf: Path | None, builtin: bool) -> Robot:
         strip_visual_meshes=_model_option(meta.get("model"), "strip_visual_meshes"),
         add_sites=_sites(meta.get("add_sites") or {}, meta_path),
         joint_limits=_ranges(meta.get("joint_limits") or {}, meta_path, "joint_limits"),
+        servos=parse_servos(meta["servos"], name) if "servos" in meta else None,
+        control_delay=parse_control_delay(meta.get("control_delay", 0), name),
     )
     legs = _mapping(meta["legs"], meta_path, "legs")
     sole_sites = _mapping(meta["sole_sites"], meta_path, "sole_sites")

@@ -18,7 +18,7 @@ Example::
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import mujoco
@@ -32,6 +32,8 @@ from qwalk.robots.build import (
     build_spec,
     compile_spec,
 )
+from qwalk.robots.sensors import add_plausibility_sensors
+from qwalk.robots.servos import ServoModel
 from qwalk.terrain import GRASS, Terrain, add_to_spec
 
 __all__ = [
@@ -92,6 +94,8 @@ class Robot:
         default_params: Walk parameters that make this robot walk.
         search_space: Parameter name -> (lo, hi) for the optimizer (13 parameters).
         actuator_joints: Joint name per actuator, in actuator order.
+        rated_speeds: Actuated joint -> its servo's no-load speed at the supply voltage [rad/s]
+            (``actuator_user[0]`` of the model; joints without a rated speed are left out).
         model_source: How the spec is built (file, stripped meshes, added sites, joint limits).
     """
 
@@ -113,6 +117,7 @@ class Robot:
     default_params: WalkParams
     search_space: dict[str, tuple[float, float]]
     actuator_joints: tuple[str, ...] = ()
+    rated_speeds: dict[str, float] = field(default_factory=dict)
     model_source: ModelSource
 
     def __post_init__(self) -> None:
@@ -123,6 +128,16 @@ class Robot:
         if len(self.foot_size) != 2 or min(self.foot_size) <= 0:
             raise RobotError(f"robot {self.name!r}: foot_size must be (length, width) > 0")
 
+    @property
+    def servos(self) -> ServoModel | None:
+        """The servo model (``servos`` of ``robot.yaml`` or the URDF limits), if any."""
+        return self.model_source.servos
+
+    @property
+    def control_delay(self) -> int:
+        """Control delay [ticks of 8 ms]: each servo acts on the target sent that many ticks ago."""
+        return self.model_source.control_delay
+
     def make_spec(self) -> mujoco.MjSpec:
         """A fresh spec of the robot alone (no floor), with its sites, limits and sensors."""
         return build_spec(self.model_source, self._sensor_layout())
@@ -131,6 +146,7 @@ class Robot:
         """The robot on ``terrain`` (the grass by default), compiled; timestep of the terrain."""
         spec = self.make_spec()
         add_to_spec(spec, terrain)
+        add_plausibility_sensors(spec, self.sole_sites, self.leg_joints)
         return compile_spec(spec, self.name)
 
     def _sensor_layout(self) -> SensorLayout:
@@ -173,7 +189,8 @@ def merge_search_space(
 
 
 def finalize_robot(robot: Robot) -> Robot:
-    """Compile `robot`, check its names against the model and fill in ``actuator_joints``.
+    """Compile `robot`, check its names against the model, fill in ``actuator_joints`` and
+    ``rated_speeds``.
 
     The last step of every loader (``robot.yaml`` in :mod:`qwalk.robots.registry`, URDF in
     :mod:`qwalk.robots.urdf`).
@@ -184,7 +201,9 @@ def finalize_robot(robot: Robot) -> Robot:
     model = compile_spec(robot.make_spec(), robot.name)
     _validate(robot, model)
     actuator_joints = tuple(model.joint(model.actuator_trnid[i, 0]).name for i in range(model.nu))
-    return replace(robot, actuator_joints=actuator_joints)
+    rated = model.actuator_user[:, 0] if model.nuser_actuator else [0.0] * model.nu
+    rated_speeds = {j: float(w) for j, w in zip(actuator_joints, rated, strict=True) if w > 0.0}
+    return replace(robot, actuator_joints=actuator_joints, rated_speeds=rated_speeds)
 
 
 def _names(model: mujoco.MjModel, obj: mujoco.mjtObj, count: int) -> list[str]:

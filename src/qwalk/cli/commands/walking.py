@@ -142,7 +142,7 @@ def register_evaluate(commands: options.Commands) -> None:
 
 
 def _run_evaluate(args: argparse.Namespace) -> int:
-    from qwalk.cli.report import evaluation_table
+    from qwalk.cli.report import evaluation_table, plausibility_table
     from qwalk.evaluation import evaluate
 
     robot, params = options.load_params(args.robot, args.params)
@@ -154,5 +154,7 @@ def _run_evaluate(args: argparse.Namespace) -> int:
         return 0
     from rich.console import Console
 
-    Console().print(evaluation_table(robot, result))
+    console = Console()
+    console.print(evaluation_table(robot, result))
+    console.print(plausibility_table(robot, result))
     return 0

@@ -6,9 +6,12 @@ The URDF is parsed with `yourdfpy` and turned into a MuJoCo model with :class:`m
   parent is a body without joint, and its mass is lumped into the moving body it is fixed to;
 - hinge / slide joints with the URDF axes and limits; ``mimic`` joints outside the legs follow
   their leader through an equality constraint;
-- a position servo per moving joint: ``kp = effort / SERVO_SATURATION_ERROR``, force limit
-  ``effort``, joint damping ``effort / velocity`` (the back-EMF that caps the speed of a saturated
-  servo at the URDF velocity limit), armature ``ARMATURE_PER_TORQUE * effort``; all overridable;
+- a position servo per moving joint with the servo model of :mod:`qwalk.robots.servos` (stall
+  torque = URDF ``effort``, no-load speed = URDF ``velocity``): force limit ``effort``, joint
+  damping ``effort / velocity`` (the back-EMF that caps a saturated servo at the URDF velocity
+  limit), rated speed ``velocity`` in ``actuator_user[0]``; ``kp = effort /
+  SERVO_SATURATION_ERROR``, armature ``ARMATURE_PER_TORQUE * effort``; kp, armature, effort and
+  velocity overridable;
 - primitive collisions: URDF boxes, cylinders and spheres as they are; a mesh collision becomes
   the box of the mesh's bounds if the file exists, else capsules from the link origin to its child
   joints; each foot gets a box sole (its boxes as they are, or one box around its geometry).
@@ -30,7 +33,7 @@ the URDF (``robot.urdf.yaml`` or ``robot.qwalk.yaml`` for ``robot.urdf``) overri
     team: My Team
     height: 0.62                         # [m]
     arm_pose: {l_shoulder_roll: 1.2, r_shoulder_roll: -1.2}
-    kp: 30.0                             # or {joint: kp}; also damping:, armature:
+    kp: 30.0                             # or {joint: kp}; also armature:, effort:, velocity:
     default_params: {freq: 2.2}
     search_space: {foot_rise: [0.03, 0.08]}
 

@@ -40,7 +40,7 @@ from qwalk.robots.urdf.overrides import (
     read_overrides,
 )
 from qwalk.robots.urdf.shapes import geom_corners
-from qwalk.robots.urdf.spec import Joint, build_spec, describe, servo_joints
+from qwalk.robots.urdf.spec import Joint, build_spec, describe, servo_joints, servo_model
 from qwalk.robots.urdf.tree import Node, body_tree, moving_inertias, parse, tree_root
 
 __all__ = ["load_urdf_robot"]
@@ -79,11 +79,12 @@ def load_urdf_robot(path: str | Path) -> Robot:
     joints = servo_joints(nodes, overrides, where, total_mass)
     description = describe(urdf.robot.name or path.stem, nodes, inertias, joints, ground)
     leg_joints = {side: feet[side].joints for side in SIDES}
-    ranges = {name: joint.range for name, joint in joints.items()}
-    seed = ik_seed(path, nodes, leg_joints, ranges)
+    seed = ik_seed(path, nodes, leg_joints, {n: joint.range for n, joint in joints.items()})
     arm_pose = override_arm_pose(_arm_pose(joints, leg_joints), overrides, where)
+    name = str(overrides.get("name", description.name))
+    source = ModelSource(path=path.resolve(), builder=partial(build_spec, description))
     robot = Robot(
-        name=str(overrides.get("name", description.name)),
+        name=name,
         team=str(overrides.get("team", "unknown")),
         height=float(overrides.get("height", _top(nodes) - ground)),
         licence=str(overrides.get("licence", "see the URDF")),
@@ -100,9 +101,7 @@ def load_urdf_robot(path: str | Path) -> Robot:
         ik_seed=seed,
         default_params=WalkParams(),
         search_space={},
-        model_source=ModelSource(
-            path=path.resolve(), builder=partial(build_spec, description), add_sites=tuple(sites)
-        ),
+        model_source=replace(source, add_sites=tuple(sites), servos=servo_model(name, joints)),
     )
     return _derived(finalize_robot(robot), overrides, path, where)
 

@@ -3,9 +3,12 @@
 One body per link (link names kept), the trunk as the free-floating root; hinge / slide joints with
 the URDF axes and limits; ``mimic`` joints outside the legs follow their leader through an
 equality constraint; a position servo per moving joint: ``kp = effort / SERVO_SATURATION_ERROR``,
-force limit ``effort``, joint damping ``effort / velocity`` (the back-EMF that caps the speed of a
-saturated servo at the URDF velocity limit), armature ``ARMATURE_PER_TORQUE * effort``; all
-overridable.
+armature ``ARMATURE_PER_TORQUE * effort``; all overridable. Its torque-speed envelope is the servo
+model of :mod:`qwalk.robots.servos` (:func:`servo_model`: stall torque = ``effort``, no-load speed =
+``velocity``), applied by the generic build step: force limit ``effort``, joint damping ``effort /
+velocity`` (the back-EMF that caps a saturated servo at the URDF velocity limit), rated speed
+``velocity``. The URDF's ``<dynamics damping>`` stays only on joints without a servo (mimic
+joints): on a servo it would pull the no-load speed below the URDF velocity limit.
 """
 
 from __future__ import annotations
@@ -17,6 +20,8 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from qwalk.errors import RobotError
+from qwalk.robots.servos import ServoModel, ServoSpec
 from qwalk.robots.urdf.overrides import per_joint
 from qwalk.robots.urdf.shapes import Geom, rotation_quat, vec
 from qwalk.robots.urdf.tree import Node
@@ -27,12 +32,14 @@ __all__ = [
     "DEFAULT_VELOCITY",
     "MIN_INERTIA",
     "SERVO_SATURATION_ERROR",
+    "URDF_SUPPLY_VOLTAGE",
     "Body",
     "Description",
     "Joint",
     "build_spec",
     "describe",
     "servo_joints",
+    "servo_model",
 ]
 
 SERVO_SATURATION_ERROR = 0.22
@@ -44,13 +51,16 @@ DEFAULT_EFFORT_PER_WEIGHT = 0.1
 """[m] Effort of a joint without a URDF effort limit: the robot's weight times this lever."""
 DEFAULT_VELOCITY = 6.0
 """[rad/s] Speed of a joint without a URDF velocity limit."""
+URDF_SUPPLY_VOLTAGE = 12.0
+"""[V] Nominal: a URDF states no voltage, so its limits are taken as at the supply (unscaled)."""
 MIN_INERTIA = 1e-8
 """[kg m²] Lower bound of the principal inertias (a point mass of a URDF becomes a tiny ball)."""
 
 
 @dataclass(frozen=True, kw_only=True)
 class Joint:
-    """A moving joint and its servo."""
+    """A moving joint and its servo: stall torque ``effort`` [N m], no-load speed ``velocity``
+    [rad/s]; ``damping`` [N m s/rad] is the URDF's, kept only on a joint without a servo."""
 
     name: str
     slide: bool
@@ -96,8 +106,20 @@ def _joint(
 ) -> Joint:
     joint = node.joint
     limit = joint.limit
-    effort = float(limit.effort) if limit is not None and limit.effort else default_effort
-    velocity = float(limit.velocity) if limit is not None and limit.velocity else DEFAULT_VELOCITY
+    effort = per_joint(
+        overrides.get("effort"),
+        joint.name,
+        float(limit.effort) if limit is not None and limit.effort else default_effort,
+        where,
+        "effort",
+    )
+    velocity = per_joint(
+        overrides.get("velocity"),
+        joint.name,
+        float(limit.velocity) if limit is not None and limit.velocity else DEFAULT_VELOCITY,
+        where,
+        "velocity",
+    )
     limited = (
         joint.type != "continuous"
         and limit is not None
@@ -117,13 +139,7 @@ def _joint(
         range=(float(limit.lower), float(limit.upper)) if limited else None,
         effort=effort,
         velocity=velocity,
-        damping=per_joint(
-            overrides.get("damping"),
-            joint.name,
-            max(urdf_damping, effort / velocity),
-            where,
-            "damping",
-        ),
+        damping=urdf_damping,
         frictionloss=friction,
         armature=per_joint(
             overrides.get("armature"),
@@ -150,6 +166,31 @@ def servo_joints(
     """
     default_effort = DEFAULT_EFFORT_PER_WEIGHT * total_mass * 9.81
     return {n.joint.name: _joint(n, overrides, where, default_effort) for n in nodes if n.joint}
+
+
+def servo_model(name: str, joints: dict[str, Joint]) -> ServoModel:
+    """The servo model of an imported robot: one servo type per actuated (not mimic) joint, named
+    like it, with the URDF limits (stall torque ``effort``, no-load speed ``velocity``)."""
+    try:
+        types = {
+            joint.name: ServoSpec(
+                name=joint.name,
+                stall_torque=joint.effort,
+                no_load_speed=joint.velocity,
+                voltage=URDF_SUPPLY_VOLTAGE,
+                source="URDF <limit effort velocity>",
+            )
+            for joint in joints.values()
+            if joint.mimic is None
+        }
+    except RobotError as error:
+        raise RobotError(f"robot {name!r}: {error}") from None
+    return ServoModel(
+        robot=name,
+        supply_voltage=URDF_SUPPLY_VOLTAGE,
+        types=types,
+        joints={joint: joint for joint in types},
+    )
 
 
 def describe(
@@ -244,7 +285,8 @@ def _add_body(parent: Any, body: Body) -> Any:
 
 
 def _add_servo(spec: mujoco.MjSpec, joint: Joint) -> None:
-    """The position servo of ``joint``, or for a mimic joint the equality to its leader."""
+    """The position servo of ``joint`` (its envelope: :func:`servo_model`), or for a mimic joint
+    the equality to its leader."""
     if joint.mimic is not None:
         leader, multiplier, offset = joint.mimic
         spec.add_equality(
@@ -260,8 +302,6 @@ def _add_servo(spec: mujoco.MjSpec, joint: Joint) -> None:
         name=joint.name, target=joint.name, trntype=mujoco.mjtTrn.mjTRN_JOINT
     )
     actuator.set_to_position(kp=joint.kp)
-    actuator.forcerange = [-joint.effort, joint.effort]
-    actuator.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
     if joint.range:
         actuator.ctrlrange = list(joint.range)
         actuator.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE

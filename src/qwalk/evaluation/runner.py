@@ -1,0 +1,297 @@
+"""The simulation of protocol runs: one env and one controller per parameter set, reused.
+
+:class:`TrialRunner` drives one run (a ramped command, or the standing test) and judges falls
+after every tick; :class:`ProtocolConfig` holds the protocol's numbers. Open loop, a run is
+planned in chunks and simulated with ``mujoco.rollout``; with a stabilizer it steps tick by tick.
+Either way the plausibility sensors' row of every tick is kept
+(:mod:`qwalk.evaluation.plausibility`), so each run carries its plausibility figures.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+from mujoco import rollout
+
+from qwalk.control import StabilizerConfig, WalkController
+from qwalk.envs import FALL_HEIGHT_RATIO, FALL_TILT, FallRule
+from qwalk.envs.quintic_walk import QuinticWalkEnv
+from qwalk.evaluation.plausibility import Plausibility, RunRows
+from qwalk.gait import WalkParams
+from qwalk.geometry import rotation_z, wrap_angle, yaws
+from qwalk.robots import Robot
+from qwalk.robots.sensors import PlausibilitySensors
+
+PLAN_CHUNK = 750
+"""Most ticks the open-loop controller plans at once: 6 s at 125 Hz, the longest segment of a
+run, so each segment is one batch. A batch has a fixed cost; 1 s chunks made a good fast trial
+9 % slower (4.24 s against 3.87 s). A robot that falls early wastes at most the rest of its
+segment's planning, and the first segments of a run last 1 s."""
+
+AIR_HEIGHT = 1.0
+"""Trunk height of the steps in the air [m]: far from the floor for any robot here."""
+RESET_HEIGHT_OFFSET = 0.005
+"""Drop height of a reset [m]: the soles start just above the grass instead of inside it."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class ProtocolConfig:
+    """The numbers of the trial protocol; the defaults are the paper's."""
+
+    increments: dict[str, float] = field(
+        default_factory=lambda: {"forward": 0.05, "backward": 0.05, "sideward": 0.025, "turn": 0.25}
+    )
+    """Speed step per direction [m/s, m/s, m/s, rad/s]."""
+    ramp: tuple[tuple[float, float], ...] = (
+        (1.0, 0.25),
+        (1.0, 0.5),
+        (6.0, 1.0),
+        (1.0, 0.5),
+        (1.0, 0.25),
+    )
+    """(duration [s], fraction of the commanded speed) segments of one run."""
+    stop_seconds: float = 2.0
+    """Time after the ramp with the walk stopped; a fall then still counts [s]."""
+    standing_seconds: float = 3.0
+    """Length of the standing test; the stop command is held throughout [s]."""
+    fall_angle: float = FALL_TILT
+    """|roll| or |pitch| above this is a fall [rad]."""
+    max_steps_per_direction: int = 100
+    """Upper bound on the ladder length (the reference's 100 iterations)."""
+    ik_error_limit: float = 0.05
+    """An IK position error above this counts as a fall [m]. Smaller errors are the legs' reach
+    clipping a target (as bio_ik's best effort did in the reference); the robot walks on."""
+    air_cycles: int = 2
+    """Full walk cycles in the air without gravity before a reset (one walking, one stopping)."""
+    control_hz: float = 125.0
+    skating_slip: float = 0.05
+    """A run whose load-weighted stance slip (:attr:`Plausibility.slip_stance`, over the ramp) is
+    above this does not count as walking: it scores as a fall, reason "skating" [m/s]. At 0.05
+    m/s a walk at 0.5 m/s gains a tenth of its distance from sliding feet (the stance feet carry
+    the robot, so their slip adds to its speed one to one), and one at 0.2 m/s a quarter; the
+    issue's targets for a good gait (0.02 single, 0.05 double support) lie below it."""
+
+    @property
+    def distance_factor(self) -> float:
+        """Integral of the ramp fractions [s]: 7.5 s for the paper's ramp."""
+        return sum(duration * fraction for duration, fraction in self.ramp)
+
+    @property
+    def ramp_seconds(self) -> float:
+        return sum(duration for duration, _ in self.ramp)
+
+
+class TrialRunner:
+    """The simulation of one parameter set: one env and one controller, reused for every run."""
+
+    def __init__(
+        self,
+        robot: Robot,
+        params: WalkParams,
+        config: ProtocolConfig,
+        seed: int,
+        stabilizer: StabilizerConfig | None = None,
+    ) -> None:
+        self.robot = robot
+        self.params = params
+        self.config = config
+        self.env = QuinticWalkEnv(robot=robot, control_hz=config.control_hz)
+        self.controller = WalkController(
+            robot, params, control_dt=self.env.dt, stabilizer=stabilizer
+        )
+        self.seed = seed
+        self.sim_seconds = 0.0
+        self.engine_us = self.ik_us = 0.0
+        """Wall time of the engine and of the IK over all runs so far [µs]."""
+        self._last_yaw = 0.0
+        """Heading of the trunk at the last tick [rad]."""
+        self._yaw_total = 0.0
+        """Unwrapped heading change of the current run [rad]."""
+        self._time = 0.0
+        """Simulated time at the last tick [s]: a step back means MuJoCo reset a divergence."""
+        self._state = np.empty(mujoco.mj_stateSize(self.env.model, _STATE))
+        self._rollout = rollout.Rollout(nthread=0)
+        self._gravity = self.env.model.opt.gravity.copy()
+        model = self.env.model
+        trunk = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, robot.trunk_body)
+        self._root = int(model.jnt_qposadr[model.body_jntadr[trunk]])
+        self._falls = FallRule(
+            reference_height=params.trunk_height,
+            tilt_limit=config.fall_angle,
+            height_ratio=FALL_HEIGHT_RATIO,
+        )
+        """The fall rule with the trunk height of ``params`` as the reference height."""
+        self._rows = RunRows(PlausibilitySensors.from_model(model), self.env.dt)
+        """The plausibility sensors' rows of the current run (while :attr:`_recording`)."""
+        self._recording = False
+
+    def reinitialise(self) -> None:
+        """Step in the air without gravity, then put the robot down in the pose of the params.
+
+        The air steps bring the joints into the walk's own posture for this parameter set, so the
+        first run starts as every later one does (the reference's initialisation).
+        """
+        env, model = self.env, self.env.model
+        obs, _ = env.reset(seed=self.seed, options={"params": self.params})
+        self.controller.reset()
+        model.opt.gravity[:] = 0.0
+        env.place_base(height=AIR_HEIGHT, pitch=self.params.trunk_pitch)
+        steps_per_cycle = max(1, round(1.0 / (self.params.freq * env.dt)))
+        for cycle in range(self.config.air_cycles):
+            env.set_command(0.1, 0.0, 0.0)
+            self.controller.stop = cycle == self.config.air_cycles - 1
+            for _ in range(steps_per_cycle):
+                obs, *_ = env.step(self.controller.act(obs))
+        self.controller.stop = True
+        model.opt.gravity[:] = self._gravity
+        self.reset_pose()
+
+    def reset_pose(self) -> None:
+        """Put the trunk at (0, 0, trunk_height + drop) pitched by trunk_pitch; keep the joints."""
+        height = self.params.trunk_height + RESET_HEIGHT_OFFSET
+        self.env.place_base(height=height, pitch=self.params.trunk_pitch)
+
+    def run(self, command: tuple[float, float, float]) -> _RunOutcome:
+        """Drive one ramped run (or, with a zero command, the standing test).
+
+        The loop talks to MuJoCo directly instead of through ``env.step``: the open-loop
+        controller needs only the command, and building observations and infos every tick would
+        cost as much as the controller itself. Open loop, the controller plans a chunk of ticks
+        at once (:meth:`WalkController.plan`) and the physics then steps through it; with a
+        stabilizer it acts per tick on the observation. Falls are judged from the trunk's free
+        joint after every tick. The plausibility figures cover the ramp (the standing test:
+        all of it), not the stop after it.
+        """
+        env, config = self.env, self.config
+        data, root = env.data, self._root
+        standing = not any(command)
+        schedule = (
+            [(config.standing_seconds, 0.0)]
+            if standing
+            else [*config.ramp, (config.stop_seconds, 0.0)]
+        )
+        self.controller.stop = standing
+        start_pos = data.qpos[root : root + 3].copy()
+        self._last_yaw = start_yaw = float(yaws(data.qpos[None, root + 3 : root + 7])[0])
+        self._yaw_total = 0.0
+        self._time = data.time
+        step = self._step_closed_loop if self.controller.stabilizer else self._step_open_loop
+        self._rows.clear()
+        tick = 0
+        for duration, fraction in schedule:
+            if fraction == 0.0:
+                self.controller.stop = True
+            self._recording = standing or fraction != 0.0
+            ticks, reason = step(tuple(fraction * c for c in command), round(duration / env.dt))
+            tick += ticks
+            if reason:
+                self.sim_seconds += tick * env.dt
+                return _RunOutcome(np.zeros(3), 0.0, True, reason, self._rows.figures())
+        self.sim_seconds += tick * env.dt
+        travelled = data.qpos[root : root + 3] - start_pos
+        heading = rotation_z(-start_yaw) @ travelled
+        return _RunOutcome(heading, self._yaw_total, False, "", self._rows.figures())
+
+    def _step_open_loop(self, command: tuple[float, ...], n: int) -> tuple[int, str]:
+        """``n`` ticks at ``command``; (ticks run, reason of a fall or "").
+
+        Each chunk is planned at once, then simulated by `mujoco.rollout` without a Python step
+        per tick; its tick states are checked afterwards, and a fall ends the run at the tick
+        where it happened.
+        """
+        model, data, substeps = self.env.model, self.env.data, self.env.n_substeps
+        done = 0
+        while done < n:
+            chunk = min(PLAN_CHUNK, n - done)
+            actions, ik_errors = self.controller.plan(chunk, command)  # type: ignore[arg-type]
+            self.engine_us += self.controller.engine_us * chunk
+            self.ik_us += self.controller.ik_us * chunk
+            mujoco.mj_getState(model, data, self._state, _STATE)
+            states, sensordata = self._rollout.rollout(
+                model,
+                data,
+                self._state[None],
+                np.repeat(actions, substeps, axis=0)[None],
+                initial_warmstart=data.qacc_warmstart[None],
+            )
+            tick_states = states[0, substeps - 1 :: substeps]
+            ticks, reason = self._check(tick_states, ik_errors)
+            if self._recording:  # the sensors of each tick's last step (module docstring)
+                self._rows.add(
+                    sensordata[0, substeps - 1 :: substeps][:ticks], self._qvel(tick_states[:ticks])
+                )
+            done += ticks
+            if reason:
+                return done, reason
+        return done, ""
+
+    def _step_closed_loop(self, command: tuple[float, ...], n: int) -> tuple[int, str]:
+        """``n`` ticks of the stabilized controller, which reads the observation every tick."""
+        env, controller = self.env, self.controller
+        state = self._state
+        for done in range(1, n + 1):
+            observation = {**env.observation(), "command": command}
+            env.data.ctrl[:] = controller.act(observation)
+            self.engine_us += controller.engine_us
+            self.ik_us += controller.ik_us
+            mujoco.mj_step(env.model, env.data, nstep=env.n_substeps)
+            mujoco.mj_getState(env.model, env.data, state, _STATE)
+            if self._recording:
+                self._rows.add(env.data.sensordata[None].copy(), env.data.qvel[None].copy())
+            ik_error = np.array([controller.last_ik.position_error])  # type: ignore[union-attr]
+            _, reason = self._check(state[None], ik_error)
+            if reason:
+                return done, reason
+        return n, ""
+
+    def _check(self, states: np.ndarray, ik_errors: np.ndarray) -> tuple[int, str]:
+        """Judge consecutive tick states (rows of `_STATE`): (ticks up to a fall, its reason).
+
+        Without a fall: (all rows, ""), and the heading change is added to the run's total.
+        A diverging step makes MuJoCo reset the data, which shows as the time going back.
+        """
+        root = 1 + self._root  # the state row starts with the time
+        times, height = states[:, 0], states[:, root + 2]
+        quats = states[:, root + 3 : root + 7]
+        diverged = ~np.isfinite(height) | (np.diff(times, prepend=self._time) <= 0.0)
+        tests = (
+            (diverged, "diverged: MuJoCo instability warning"),
+            (ik_errors > self.config.ik_error_limit, "IK failed: sole error {ik:.3f} m"),
+            *self._falls.checks(quats, height),
+        )
+        failed = np.logical_or.reduce([mask for mask, _ in tests])
+        if failed.any():
+            tick = int(np.argmax(failed))
+            reason = next(text for mask, text in tests if mask[tick])
+            return tick + 1, reason.format(ik=ik_errors[tick])
+        headings = yaws(quats)
+        self._yaw_total += float(np.sum(wrap_angle(np.diff(headings, prepend=self._last_yaw))))
+        self._last_yaw, self._time = float(headings[-1]), float(times[-1])
+        return len(states), ""
+
+    def _qvel(self, states: np.ndarray) -> np.ndarray:
+        """(T, nv) ``qvel`` of `_STATE` rows (time, qpos, qvel, ...)."""
+        start = 1 + self.env.model.nq
+        return states[:, start : start + self.env.model.nv]
+
+    def close(self) -> None:
+        self._rollout.close()
+        self.env.close()
+
+
+@dataclass(frozen=True)
+class _RunOutcome:
+    translation: np.ndarray
+    """Travelled (x, y, z) in the start heading frame [m]."""
+    yaw: float
+    """Unwrapped heading change [rad]."""
+    fell: bool
+    reason: str
+    plausibility: Plausibility | None
+    """The run's figures; None when it failed before a tick was recorded."""
+
+
+_STATE = mujoco.mjtState.mjSTATE_FULLPHYSICS
+"""The state a rollout starts from and records: time, qpos, qvel, act, mocap and plugins."""

@@ -1,0 +1,154 @@
+"""Plausibility figures on real MuJoCo: a standing robot, a walk, a pushed box, and skating."""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from qwalk.control import StabilizerConfig
+from qwalk.evaluation import ProtocolConfig, plausibility, run_walk
+from qwalk.evaluation.protocol import measure_run
+from qwalk.evaluation.runner import TrialRunner
+from qwalk.robots import load_robot
+from qwalk.robots.sensors import (
+    CONTACT_SLOTS_PER_GEOM,
+    PlausibilitySensors,
+    add_plausibility_sensors,
+)
+from qwalk.terrain import GRASS, add_to_spec
+
+WOLFGANG = load_robot("wolfgang")
+BOX_MASS = 7.0
+"""[kg] the box of /work/fid2's validation: about a robot's load on one sole."""
+BOX_HALF = (0.0995, 0.053, 0.02)
+"""[m] half sizes: a Wolfgang sole."""
+
+
+def _trial(stabilizer: StabilizerConfig | None = None) -> TrialRunner:
+    trial = TrialRunner(WOLFGANG, WOLFGANG.default_params, ProtocolConfig(), 0, stabilizer)
+    trial.reinitialise()
+    return trial
+
+
+def test_the_sensors_come_after_the_models_own_and_find_the_limits() -> None:
+    model = WOLFGANG.make_model()
+    sensors = PlausibilitySensors.from_model(model)
+    assert sensors.sides == ("left", "right")
+    assert sensors.leg_joints == WOLFGANG.leg_joints["left"] + WOLFGANG.leg_joints["right"]
+    assert sensors.slots.shape == (2, CONTACT_SLOTS_PER_GEOM, 7)
+    assert model.sensor("imu_quat").adr[0] < sensors.slots.min()
+    knee = sensors.leg_joints.index("LKnee")
+    assert sensors.rated_speed[knee] == pytest.approx(
+        model.actuator_user[model.actuator("LKnee").id, 0]
+    )
+    assert np.all(sensors.torque_limit > 0)
+    assert sensors.weight == pytest.approx(9.81 * float(model.body_subtreemass[1]), rel=1e-3)
+
+
+def test_a_standing_robot_does_not_slip() -> None:
+    trial = _trial()
+    try:
+        record = measure_run(trial, "forward", 0.0)
+    finally:
+        trial.close()
+    figures = record.plausibility
+    assert not record.fell and figures is not None
+    assert figures.seconds == pytest.approx(ProtocolConfig().standing_seconds)
+    assert figures.slip_stance < 1e-3
+    assert figures.slide_per_stance < 0.1
+    assert figures.double_share > 0.95
+    assert figures.over_speed_share == 0.0
+
+
+def test_the_default_walk_slips_little_and_reports_the_servo_figures() -> None:
+    report = run_walk(WOLFGANG, None, (0.2, 0.0, 0.0), 6.0)
+    figures = report.plausibility
+    assert not report.fell and figures is not None
+    values = figures.to_dict()
+    assert all(math.isfinite(v) for v in values.values())
+    assert figures.slip_single < 0.05
+    assert figures.slip_double < 0.2
+    assert figures.slip_stance < ProtocolConfig().skating_slip
+    assert 0.0 < figures.slide_per_stance < 3.0
+    assert figures.stances >= 10
+    assert 0.0 <= figures.over_speed_share <= 1.0
+    assert figures.peak_speed_ratio > 0.2
+    assert 0.0 <= figures.torque_limit_share <= 1.0
+    assert 0.1 < figures.double_share < 0.9
+    assert figures.flight_share < 0.05
+    assert "stance slip" in report.summary()
+
+
+def _box_model() -> mujoco.MjModel:
+    spec = mujoco.MjSpec()
+    box = spec.worldbody.add_body(name="box", pos=[0.0, 0.0, BOX_HALF[2]])
+    box.add_freejoint()
+    box.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=list(BOX_HALF), mass=BOX_MASS)
+    box.add_site(name="sole", pos=[0.0, 0.0, -BOX_HALF[2]])
+    add_to_spec(spec, GRASS)
+    add_plausibility_sensors(spec, {"left": "sole"}, {"left": ()})
+    return spec.compile()
+
+
+@pytest.mark.parametrize("push", [0.8, 1.2])
+def test_a_pushed_box_reads_its_true_speed(push: float) -> None:
+    """Below friction the box may creep (the grass's own figure); above it slides: either way
+    the slip is the box's horizontal speed."""
+    model = _box_model()
+    data = mujoco.MjData(model)
+    sensors = PlausibilitySensors.from_model(model)
+    mujoco.mj_step(model, data, nstep=250)  # settle into the grass
+    data.xfrc_applied[model.body("box").id, 0] = push * GRASS.friction[0] * BOX_MASS * 9.81
+    rows, qvel = [], []
+    for _ in range(750):
+        qvel.append(data.qvel.copy())  # the sensors of a step describe the state it starts from
+        mujoco.mj_step(model, data)
+        rows.append(data.sensordata.copy())
+    figures = plausibility(sensors, np.array(rows), np.array(qvel), model.opt.timestep)
+    true_speed = float(np.mean(np.hypot(*np.array(qvel)[:, :2].T)))
+    assert figures.slip_stance == pytest.approx(true_speed, rel=0.02, abs=1e-4)
+    assert figures.flight_share < 0.05
+    if push > 1.0:
+        assert figures.slip_stance > 0.5
+
+
+def test_a_walk_on_ice_is_scored_as_a_fall_for_skating() -> None:
+    trial = _trial()
+    try:
+        model = trial.env.model
+        model.geom_friction[model.geom("floor").id, 0] = 0.1
+        trial.reinitialise()
+        record = measure_run(trial, "forward", 0.2)
+    finally:
+        trial.close()
+    assert record.fell and record.achieved == 0.0
+    assert record.reason.startswith("skating")
+    assert record.plausibility is not None
+    assert record.plausibility.slip_stance > ProtocolConfig().skating_slip
+
+
+def test_the_default_walk_on_the_grass_is_not_skating() -> None:
+    trial = _trial()
+    try:
+        record = measure_run(trial, "forward", 0.2)
+    finally:
+        trial.close()
+    assert not record.fell, record.reason
+    assert record.plausibility is not None
+    assert record.plausibility.seconds == pytest.approx(ProtocolConfig().ramp_seconds)
+
+
+def test_the_closed_loop_records_the_same_figures() -> None:
+    trial = _trial(StabilizerConfig())
+    try:
+        record = measure_run(trial, "forward", 0.2)
+    finally:
+        trial.close()
+    figures = record.plausibility
+    assert not record.fell and figures is not None
+    assert figures.seconds == pytest.approx(ProtocolConfig().ramp_seconds)
+    assert 0.0 < figures.slip_stance < ProtocolConfig().skating_slip
+    assert figures.stances >= 10
