@@ -27,8 +27,11 @@ BOX_HALF = (0.0995, 0.053, 0.02)
 """[m] half sizes: a Wolfgang sole."""
 
 
-def _trial(stabilizer: StabilizerConfig | None = None) -> TrialRunner:
-    trial = TrialRunner(WOLFGANG, WOLFGANG.default_params, ProtocolConfig(), 0, stabilizer)
+def _trial(
+    stabilizer: StabilizerConfig | None = None, config: ProtocolConfig | None = None
+) -> TrialRunner:
+    config = ProtocolConfig() if config is None else config
+    trial = TrialRunner(WOLFGANG, WOLFGANG.default_params, config, 0, stabilizer)
     trial.reinitialise()
     return trial
 
@@ -139,6 +142,20 @@ def test_the_default_walk_on_the_grass_is_not_skating() -> None:
     assert not record.fell, record.reason
     assert record.plausibility is not None
     assert record.plausibility.seconds == pytest.approx(ProtocolConfig().ramp_seconds)
+
+
+def test_feet_that_slide_in_double_support_are_skating_too() -> None:
+    # The default walk slides a few cm/s in double support (feet that push each other); with the
+    # double-support limit below that, the same run is skating for that reason alone.
+    strict = ProtocolConfig(skating_slip_double=0.005)
+    trial = _trial(config=strict)
+    try:
+        record = measure_run(trial, "forward", 0.2)
+    finally:
+        trial.close()
+    assert record.plausibility is not None
+    assert record.plausibility.slip_stance <= strict.skating_slip
+    assert record.fell and record.reason.startswith("skating: double-support slip")
 
 
 def test_the_closed_loop_records_the_same_figures() -> None:

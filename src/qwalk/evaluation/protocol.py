@@ -139,7 +139,7 @@ def measure_run(trial: TrialRunner, name: str, speed: float) -> RunRecord:
         outcome = trial.run(command)  # type: ignore[arg-type]
     except (FloatingPointError, mujoco.FatalError) as error:
         outcome = _RunOutcome(np.zeros(3), 0.0, True, f"diverged: {error}", None)
-    outcome = _judge_skating(outcome, trial.config.skating_slip)
+    outcome = _judge_skating(outcome, trial.config)
     factor = trial.config.distance_factor
     if name == "turn":
         achieved, side, yaw_drift = (
@@ -164,12 +164,19 @@ def measure_run(trial: TrialRunner, name: str, speed: float) -> RunRecord:
     )
 
 
-def _judge_skating(outcome: _RunOutcome, limit: float) -> _RunOutcome:
-    """``outcome`` as a fall with the reason "skating" if its stance slip is above ``limit``."""
+def _judge_skating(outcome: _RunOutcome, config: ProtocolConfig) -> _RunOutcome:
+    """``outcome`` as a fall with the reason "skating" if its stance slip, or its slip in double
+    support, is above the config's limit for it."""
     figures = outcome.plausibility
-    if outcome.fell or figures is None or figures.slip_stance <= limit:
+    if outcome.fell or figures is None:
         return outcome
-    reason = f"skating: stance slip {figures.slip_stance:.3f} m/s above {limit:g} m/s"
+    if figures.slip_stance > config.skating_slip:
+        slip, where, limit = figures.slip_stance, "stance", config.skating_slip
+    elif figures.slip_double > config.skating_slip_double:
+        slip, where, limit = figures.slip_double, "double-support", config.skating_slip_double
+    else:
+        return outcome
+    reason = f"skating: {where} slip {slip:.3f} m/s above {limit:g} m/s"
     return replace(outcome, fell=True, reason=reason)
 
 

@@ -72,6 +72,12 @@ class ProtocolConfig:
     m/s a walk at 0.5 m/s gains a tenth of its distance from sliding feet (the stance feet carry
     the robot, so their slip adds to its speed one to one), and one at 0.2 m/s a quarter; the
     issue's targets for a good gait (0.02 single, 0.05 double support) lie below it."""
+    skating_slip_double: float = 0.1
+    """A run whose load-weighted slip in double support (:attr:`Plausibility.slip_double`) is
+    above this is skating too [m/s]. Double support is short (a fifth of a fast walk's stance),
+    so the stance slip above barely sees two feet that push each other across the grass: the
+    committed Wolfgang walk of the old model slid 0.15 m/s in double support at 0.45 m/s with a
+    stance slip of 0.04. Twice the 0.05 m/s target of a good gait at 80 % of its top speed."""
 
     @property
     def distance_factor(self) -> float:
