@@ -214,6 +214,20 @@ def test_a_delay_of_one_tick_shifts_the_servo_response_by_8_ms(
     assert now[shift] > MIDDLE["LKnee"] + 1e-3
 
 
+def test_the_env_starts_a_delayed_servo_at_its_standing_target(tmp_path: Path) -> None:
+    from qwalk.envs import QuinticWalkEnv
+
+    delayed = load_robot(copy_wolfgang(tmp_path, lambda meta: meta.update(control_delay=1)))
+    env = QuinticWalkEnv(delayed)
+    env.reset(seed=0)
+    model, data = env.model, env.data
+    knee = model.actuator("LKnee").id
+    seen = mujoco.mj_readCtrl(model, data, knee, data.time - CONTROL_PERIOD, np.zeros((1, 1)), 0)
+    assert data.ctrl[knee] > 0.5  # the standing pose bends the knee
+    assert float(np.ravel(seen)[0]) == pytest.approx(data.ctrl[knee])
+    env.close()
+
+
 def test_the_delay_history_fits_a_finer_timestep(tmp_path: Path) -> None:
     delayed = load_robot(copy_wolfgang(tmp_path, lambda meta: meta.update(control_delay=2)))
     fine = delayed.make_model(dataclasses.replace(GRASS, timestep=0.001))

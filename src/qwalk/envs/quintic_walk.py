@@ -123,7 +123,7 @@ from qwalk.envs.model_ids import ModelIds
 from qwalk.errors import QwalkError, RobotError
 from qwalk.gait import WalkParams
 from qwalk.kinematics import LegIK, standing_leg_angles
-from qwalk.robots import Robot, load_robot
+from qwalk.robots import Robot, fill_control_history, load_robot
 
 __all__ = ["QuinticWalkEnv"]
 
@@ -319,6 +319,7 @@ class QuinticWalkEnv(gym.Env):
         noise = self.np_random.uniform(-self.reset_noise_scale, self.reset_noise_scale, model.nu)
         data.qpos[joints] += noise
         data.ctrl[:] = pose
+        fill_control_history(model, data)  # a delayed servo would chase the zeros of the reset
         mujoco.mj_forward(model, data)
         return self.observation(), self._info()
 
