@@ -246,12 +246,24 @@ def _ensure_free_trunk(spec: mujoco.MjSpec, trunk_body: str, path: Path) -> None
         body.add_freejoint()
 
 
-def _colliding(geom: mujoco.MjsGeom) -> bool:
+def colliding(geom: mujoco.MjsGeom) -> bool:
+    """Whether the geom takes part in collisions (the sole, foot and body geoms, not visuals)."""
     return geom.contype != 0 or geom.conaffinity != 0
 
 
+def foot_body(spec: mujoco.MjSpec, site: mujoco.MjsSite, stop: str = "") -> mujoco.MjsBody | None:
+    """The foot of a sole site: the site's body, or its nearest fixed ancestor that has colliding
+    geoms; None if a moving joint, the body named ``stop`` or the world comes first."""
+    body = site.parent
+    while not any(colliding(g) for g in body.geoms):
+        if body.joints or body.name in (stop, spec.worldbody.name):
+            return None
+        body = body.parent
+    return body
+
+
 def _foot_bodies(spec: mujoco.MjSpec, layout: SensorLayout, path: Path) -> dict[str, Any]:
-    """The body of each sole site, or its nearest fixed ancestor that has colliding geoms."""
+    """The :func:`foot_body` of each sole site."""
     feet = {}
     for side in SIDES:
         site = spec.site(layout.sole_sites[side])
@@ -260,21 +272,18 @@ def _foot_bodies(spec: mujoco.MjSpec, layout: SensorLayout, path: Path) -> dict[
                 f"{path}: missing sole site {layout.sole_sites[side]!r} "
                 f"(sites: {', '.join(s.name for s in spec.sites if s.name) or 'none'})"
             )
-        body = site.parent
-        while not any(_colliding(g) for g in body.geoms):
-            if body.joints or body.name in (layout.trunk_body, spec.worldbody.name):
-                raise RobotError(
-                    f"{path}: sole site {site.name!r} is not on a foot body with collision geoms"
-                )
-            body = body.parent
-        feet[side] = body
+        feet[side] = foot_body(spec, site, stop=layout.trunk_body)
+        if feet[side] is None:
+            raise RobotError(
+                f"{path}: sole site {site.name!r} is not on a foot body with collision geoms"
+            )
     return feet
 
 
 def _set_collision_groups(spec: mujoco.MjSpec, feet: Mapping[str, Any]) -> None:
     foot_names = {body.name for body in feet.values()}
     for geom in spec.geoms:
-        if not _colliding(geom):
+        if not colliding(geom):
             continue
         is_foot = geom.parent.name in foot_names
         geom.contype = 1 if is_foot else 2

@@ -34,6 +34,7 @@ import mujoco
 import numpy as np
 
 from qwalk.errors import RobotError
+from qwalk.robots.build import colliding, foot_body
 
 __all__ = [
     "CONTACT_SLOTS_PER_GEOM",
@@ -84,7 +85,7 @@ def add_plausibility_sensors(
     """
     for side, site_name in sole_sites.items():
         foot = _foot_body(spec, site_name)
-        slots = CONTACT_SLOTS_PER_GEOM * sum(1 for g in foot.geoms if _colliding(g))
+        slots = CONTACT_SLOTS_PER_GEOM * sum(1 for g in foot.geoms if colliding(g))
         spec.add_sensor(
             name=_name("contact", side),
             type=mujoco.mjtSensor.mjSENS_CONTACT,
@@ -104,19 +105,13 @@ def add_plausibility_sensors(
     return spec
 
 
-def _colliding(geom: mujoco.MjsGeom) -> bool:
-    return geom.contype != 0 or geom.conaffinity != 0
-
-
 def _foot_body(spec: mujoco.MjSpec, site_name: str) -> mujoco.MjsBody:
     site = spec.site(site_name)
     if site is None:
         raise RobotError(f"no sole site {site_name!r} for the plausibility sensors")
-    body = site.parent
-    while not any(_colliding(g) for g in body.geoms):
-        if body.name == spec.worldbody.name:
-            raise RobotError(f"sole site {site_name!r} is not on a foot with collision geoms")
-        body = body.parent
+    body = foot_body(spec, site)
+    if body is None:
+        raise RobotError(f"sole site {site_name!r} is not on a foot with collision geoms")
     return body
 
 
