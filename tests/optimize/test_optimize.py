@@ -172,3 +172,20 @@ def test_kill_9_of_a_worker_fails_its_trial_keeps_the_rest_and_the_study_goes_on
     study = _study("wolfgang-motpe", url)
     assert sum(t.state == TrialState.COMPLETE for t in study.trials) == len(completed_before) + 2
     assert not study.get_trials(states=(TrialState.RUNNING,))
+
+
+def test_a_trial_failed_as_stale_by_another_worker_does_not_end_its_worker(
+    tmp_path: Path,
+) -> None:
+    # A heartbeat every 60 s with 1 s of grace: every trial longer than a second goes stale, and
+    # the other worker fails it when it starts its next trial, before its result is told.
+    url = f"sqlite:///{tmp_path}/stale.db"
+    defaults = tmp_path / "defaults.yaml"
+    load_robot("wolfgang").default_params.to_yaml(defaults)
+    args = ["optimize", "--robot", "wolfgang", "--storage", url, "--sampler", "random"]
+    args += ["--trials", "8", "--jobs", "2", "--enqueue", str(defaults)]
+    assert main([*args, "--heartbeat-interval", "60", "--grace-period", "1"]) == 0
+    trials = _study("wolfgang-random", url).trials
+    assert len(trials) >= 8
+    assert any(t.state == TrialState.FAIL for t in trials), "no trial went stale"
+    assert not [t for t in trials if t.state == TrialState.RUNNING]

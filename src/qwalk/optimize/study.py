@@ -55,6 +55,10 @@ HEARTBEAT_INTERVAL = 10.0
 GRACE_PERIOD = 30.0
 """Seconds without a heartbeat after which a RUNNING trial is failed as stale."""
 
+SQLITE_LOCK_TIMEOUT = 60.0
+"""Seconds an SQLite write waits for another worker's lock (pysqlite's default 5 s can expire on a
+busy machine, and a heartbeat write that fails ends Optuna's heartbeat thread for that trial)."""
+
 STORAGE_ATTEMPTS = 5
 STORAGE_RETRY_SECONDS = 0.5
 """Back-off step between attempts to open a storage whose schema another worker creates."""
@@ -144,13 +148,16 @@ def open_storage(
 
 def _open_rdb(url: str, *, heartbeat_interval: float, grace_period: float) -> RDBStorage:
     """Open an RDB storage, retrying while another worker is creating the same tables."""
+    engine_kwargs: dict[str, object] = {"pool_pre_ping": True}
+    if url.startswith("sqlite"):
+        engine_kwargs["connect_args"] = {"timeout": SQLITE_LOCK_TIMEOUT}
     for attempt in range(1, STORAGE_ATTEMPTS + 1):
         try:
             return RDBStorage(
                 url,
                 heartbeat_interval=int(heartbeat_interval),
                 grace_period=int(grace_period),
-                engine_kwargs={"pool_pre_ping": True},
+                engine_kwargs=engine_kwargs,
             )
         except ImportError as error:
             raise QwalkError(f"storage {url!r} needs a database driver: {error}") from error
@@ -350,8 +357,26 @@ def run_worker(config: StudyConfig, worker: int, n_trials: int) -> None:
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     robot = load_robot(config.robot)
     study = create_study(config, worker=worker)
-    # A crash inside one trial fails that trial only: the study and every stored trial go on.
-    study.optimize(make_objective(robot, config), n_trials=n_trials, catch=(Exception,))
+    objective = make_objective(robot, config)
+    started = 0
+
+    def count(study: Study, trial: FrozenTrial) -> None:
+        nonlocal started
+        started += 1
+
+    while started < n_trials:
+        try:
+            # A crash inside one trial fails that trial only; the study and its trials go on.
+            study.optimize(
+                objective, n_trials=n_trials - started, catch=(Exception,), callbacks=[count]
+            )
+        except ValueError as error:
+            # Another worker failed this trial as stale (its heartbeat lapsed on a busy machine)
+            # before its result arrived: Optuna refuses to tell it. The stored FAIL stands; the
+            # worker goes on with its next trial instead of dying with its share unfinished.
+            if "Cannot tell a" not in str(error):
+                raise
+            started += 1
 
 
 @dataclass(frozen=True, kw_only=True)
