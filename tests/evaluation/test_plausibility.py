@@ -74,7 +74,7 @@ def test_the_default_walk_slips_little_and_reports_the_servo_figures() -> None:
     assert all(math.isfinite(v) for v in values.values())
     assert figures.slip_single < 0.05
     assert figures.slip_double < 0.2
-    assert figures.slip_stance < ProtocolConfig().skating_slip
+    assert figures.slip_single < ProtocolConfig().skating_slip_single
     assert 0.0 < figures.slide_per_stance < 3.0
     assert figures.stances >= 10
     assert 0.0 <= figures.over_speed_share <= 1.0
@@ -130,7 +130,7 @@ def test_a_walk_on_ice_is_scored_as_a_fall_for_skating() -> None:
     assert record.fell and record.achieved == 0.0
     assert record.reason.startswith("skating")
     assert record.plausibility is not None
-    assert record.plausibility.slip_stance > ProtocolConfig().skating_slip
+    assert record.plausibility.slip_single > ProtocolConfig().skating_slip_single
 
 
 def test_the_default_walk_on_the_grass_is_not_skating() -> None:
@@ -154,7 +154,7 @@ def test_feet_that_slide_in_double_support_are_skating_too() -> None:
     finally:
         trial.close()
     assert record.plausibility is not None
-    assert record.plausibility.slip_stance <= strict.skating_slip
+    assert record.plausibility.slip_single <= strict.skating_slip_single
     assert record.fell and record.reason.startswith("skating: double-support slip")
 
 
@@ -167,5 +167,19 @@ def test_the_closed_loop_records_the_same_figures() -> None:
     figures = record.plausibility
     assert not record.fell and figures is not None
     assert figures.seconds == pytest.approx(ProtocolConfig().ramp_seconds)
-    assert 0.0 < figures.slip_stance < ProtocolConfig().skating_slip
+    assert 0.0 < figures.slip_single < ProtocolConfig().skating_slip_single
     assert figures.stances >= 10
+
+
+def test_a_walk_beyond_its_servos_rated_speed_is_overdriving() -> None:
+    # The default walk at 0.2 m/s keeps its joints under 0.95 of their rating; with the limit at
+    # half the rating the same run cannot count.
+    strict = ProtocolConfig(overdrive_ratio=0.5)
+    trial = _trial(config=strict)
+    try:
+        record = measure_run(trial, "forward", 0.2)
+    finally:
+        trial.close()
+    assert record.plausibility is not None
+    assert 0.5 < record.plausibility.peak_speed_ratio < ProtocolConfig().overdrive_ratio
+    assert record.fell and record.reason.startswith("overdriving")

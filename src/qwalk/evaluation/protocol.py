@@ -10,9 +10,11 @@ Two searches over speeds are offered: ``paper`` (the linear ladder of the refere
 (a coarse-to-fine ladder that finds the same highest speed within one increment in fewer runs).
 
 Nothing in here raises because of the simulation: a diverging run, an unreachable IK target or a
-NaN counts as a fall, and its reason is recorded. So does a run whose stance feet slide too much
-to call it walking (:attr:`ProtocolConfig.skating_slip`, reason "skating"): every run records
-its plausibility figures (:mod:`qwalk.evaluation.plausibility`).
+NaN counts as a fall, and its reason is recorded. So does a run that a real robot could not walk:
+stance feet that slide (:attr:`ProtocolConfig.skating_slip_single` and ``skating_slip_double``,
+reason "skating") or a leg joint beyond its servo's rated speed
+(:attr:`ProtocolConfig.overdrive_ratio`, reason "overdriving"). Every run records its
+plausibility figures (:mod:`qwalk.evaluation.plausibility`).
 """
 
 from __future__ import annotations
@@ -139,7 +141,7 @@ def measure_run(trial: TrialRunner, name: str, speed: float) -> RunRecord:
         outcome = trial.run(command)  # type: ignore[arg-type]
     except (FloatingPointError, mujoco.FatalError) as error:
         outcome = _RunOutcome(np.zeros(3), 0.0, True, f"diverged: {error}", None)
-    outcome = _judge_skating(outcome, trial.config)
+    outcome = _judge_plausibility(outcome, trial.config)
     factor = trial.config.distance_factor
     if name == "turn":
         achieved, side, yaw_drift = (
@@ -164,20 +166,28 @@ def measure_run(trial: TrialRunner, name: str, speed: float) -> RunRecord:
     )
 
 
-def _judge_skating(outcome: _RunOutcome, config: ProtocolConfig) -> _RunOutcome:
-    """``outcome`` as a fall with the reason "skating" if its stance slip, or its slip in double
-    support, is above the config's limit for it."""
+def _judge_plausibility(outcome: _RunOutcome, config: ProtocolConfig) -> _RunOutcome:
+    """``outcome`` as a fall if its figures break a limit of the config: feet that slip in single
+    or double support ("skating"), or a leg joint beyond its rated speed ("overdriving")."""
     figures = outcome.plausibility
     if outcome.fell or figures is None:
         return outcome
-    if figures.slip_stance > config.skating_slip:
-        slip, where, limit = figures.slip_stance, "stance", config.skating_slip
+    if figures.slip_single > config.skating_slip_single:
+        reason = _slip_reason("single", figures.slip_single, config.skating_slip_single)
     elif figures.slip_double > config.skating_slip_double:
-        slip, where, limit = figures.slip_double, "double-support", config.skating_slip_double
+        reason = _slip_reason("double", figures.slip_double, config.skating_slip_double)
+    elif figures.peak_speed_ratio > config.overdrive_ratio:
+        reason = (
+            f"overdriving: leg joint at {figures.peak_speed_ratio:.2f} x its rated speed, "
+            f"above {config.overdrive_ratio:g}"
+        )
     else:
         return outcome
-    reason = f"skating: {where} slip {slip:.3f} m/s above {limit:g} m/s"
     return replace(outcome, fell=True, reason=reason)
+
+
+def _slip_reason(support: str, slip: float, limit: float) -> str:
+    return f"skating: {support}-support slip {slip:.3f} m/s above {limit:g} m/s"
 
 
 def _climb(

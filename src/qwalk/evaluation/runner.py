@@ -66,18 +66,23 @@ class ProtocolConfig:
     air_cycles: int = 2
     """Full walk cycles in the air without gravity before a reset (one walking, one stopping)."""
     control_hz: float = 125.0
-    skating_slip: float = 0.05
-    """A run whose load-weighted stance slip (:attr:`Plausibility.slip_stance`, over the ramp) is
-    above this does not count as walking: it scores as a fall, reason "skating" [m/s]. At 0.05
-    m/s a walk at 0.5 m/s gains a tenth of its distance from sliding feet (the stance feet carry
-    the robot, so their slip adds to its speed one to one), and one at 0.2 m/s a quarter; the
-    issue's targets for a good gait (0.02 single, 0.05 double support) lie below it."""
-    skating_slip_double: float = 0.1
-    """A run whose load-weighted slip in double support (:attr:`Plausibility.slip_double`) is
-    above this is skating too [m/s]. Double support is short (a fifth of a fast walk's stance),
-    so the stance slip above barely sees two feet that push each other across the grass: the
-    committed Wolfgang walk of the old model slid 0.15 m/s in double support at 0.45 m/s with a
-    stance slip of 0.04. Twice the 0.05 m/s target of a good gait at 80 % of its top speed."""
+    skating_slip_single: float = 0.02
+    """A run whose load-weighted slip in single support (:attr:`Plausibility.slip_single`, over
+    the ramp) is above this does not count as walking: it scores as a fall, reason "skating"
+    [m/s]. The one stance foot carries the robot, so its slip adds to the walking speed one to
+    one; the default gait slips 0.005 m/s at 0.2 m/s on the grass, a box pushed at 0.8 μ·N
+    creeps 0.14 mm/s."""
+    skating_slip_double: float = 0.05
+    """The same limit for double support (:attr:`Plausibility.slip_double`) [m/s]: two feet that
+    push each other across the grass, a landing foot that arrives with speed. Double support is
+    short (a fifth of a fast walk's stance), so a stance average would barely see it: the
+    committed Wolfgang walk of the old contact model slid 0.15 m/s in double support at 0.45 m/s
+    with a stance slip of 0.04."""
+    overdrive_ratio: float = 1.05
+    """A run whose fastest leg joint exceeds this multiple of its rated (no-load) speed
+    (:attr:`Plausibility.peak_speed_ratio`) scores as a fall, reason "overdriving": its servos
+    could not run it. 5 % above the figure leaves room for the back-driven overshoot of a foot
+    strike; the old model's knees reached twice their rating."""
 
     @property
     def distance_factor(self) -> float:
