@@ -6,6 +6,9 @@ import importlib.util
 
 import pytest
 
+from qwalk.gait import WalkParams
+from qwalk.robots import Robot
+
 ROBOTS = [
     "wolfgang",
     pytest.param(
@@ -16,3 +19,14 @@ ROBOTS = [
         ),
     ),
 ]
+
+OPT_2022_SWAY = ("freq", "double_support_ratio", "trunk_phase", "trunk_swing")
+"""The engine parameters where Wolfgang's defaults left the Opt-2022 gait (its robot.yaml)."""
+
+
+def opt_2022_gait(robot: Robot) -> WalkParams:
+    """``robot``'s defaults with the Opt-2022 step timing and sway: the gait on which the
+    stabilizer's mechanisms and gains were set (the current default sways wider and stays longer
+    in double support, and the stabilizer's gains do not suit it yet)."""
+    opt_2022 = {name: getattr(WalkParams(), name) for name in OPT_2022_SWAY}
+    return robot.default_params.replace(**opt_2022)

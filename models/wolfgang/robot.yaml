@@ -54,18 +54,21 @@ ik_seed:
 # so that this file does not depend on the code's defaults. Node-level corrections, calibrated on
 # the grass with servo speed limits and contact that holds (10 s walks: +0.15 m/s -> 1.59 m,
 # -0.1 m/s -> -1.02 m, in place -0.02 m, 0.5 rad/s -> 5.04 rad): x_bias cancels the forward creep
-# of stepping in place; the speed multipliers map the command to the speed walked.
+# of stepping in place; the speed multipliers map the command to the speed walked. Four engine
+# parameters differ from Opt-2022 (marked): with its 3 % double support and small trunk swing the
+# feet slid 0.07-0.1 m/s in double support at 0.05 m/s, above the protocol's skating limit; a
+# longer double support and a wider sway move the weight off the lifting foot first.
 default_params:
-  freq: 1.98138
-  double_support_ratio: 0.03192
+  freq: 1.8                     # Opt-2022: 1.98138
+  double_support_ratio: 0.2     # Opt-2022: 0.03192
   foot_distance: 0.15779
   foot_rise: 0.06006
   trunk_height: 0.39593
   trunk_pitch: 0.13486
   trunk_pitch_p_coef_forward: 0.22241
   trunk_pitch_p_coef_turn: 0.16552
-  trunk_phase: -0.00477
-  trunk_swing: 0.26477
+  trunk_phase: -0.05            # Opt-2022: -0.00477
+  trunk_swing: 0.5              # Opt-2022: 0.26477
   trunk_x_offset: -0.01776
   trunk_y_offset: -0.00036
   trunk_z_movement: 0.01679

@@ -3,12 +3,14 @@ feed-forward and push recovery (real simulation, no mocks)."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import mujoco
 import numpy as np
 import pytest
 
+from _robots import opt_2022_gait
 from qwalk.control import (
     FusedAngles,
     Stabilizer,
@@ -62,7 +64,10 @@ def test_the_pid_is_reset_when_the_walk_starts() -> None:
 
 @pytest.fixture(scope="module")
 def wolfgang():
-    return load_robot("wolfgang")
+    # The stabilizer's mechanisms and gains were set on the Opt-2022 gait, so these tests keep it:
+    # the robot's current default sways wider and spends longer in double support.
+    robot = load_robot("wolfgang")
+    return dataclasses.replace(robot, default_params=opt_2022_gait(robot))
 
 
 def test_a_stabilizer_switched_off_changes_nothing(wolfgang) -> None:

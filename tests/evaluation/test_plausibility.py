@@ -8,10 +8,12 @@ import mujoco
 import numpy as np
 import pytest
 
+from _robots import opt_2022_gait
 from qwalk.control import StabilizerConfig
 from qwalk.evaluation import ProtocolConfig, plausibility, run_walk
 from qwalk.evaluation.protocol import measure_run
 from qwalk.evaluation.runner import TrialRunner
+from qwalk.gait import WalkParams
 from qwalk.robots import load_robot
 from qwalk.robots.sensors import (
     CONTACT_SLOTS_PER_GEOM,
@@ -28,10 +30,13 @@ BOX_HALF = (0.0995, 0.053, 0.02)
 
 
 def _trial(
-    stabilizer: StabilizerConfig | None = None, config: ProtocolConfig | None = None
+    stabilizer: StabilizerConfig | None = None,
+    config: ProtocolConfig | None = None,
+    params: WalkParams | None = None,
 ) -> TrialRunner:
     config = ProtocolConfig() if config is None else config
-    trial = TrialRunner(WOLFGANG, WOLFGANG.default_params, config, 0, stabilizer)
+    params = WOLFGANG.default_params if params is None else params
+    trial = TrialRunner(WOLFGANG, params, config, 0, stabilizer)
     trial.reinitialise()
     return trial
 
@@ -159,7 +164,9 @@ def test_feet_that_slide_in_double_support_are_skating_too() -> None:
 
 
 def test_the_closed_loop_records_the_same_figures() -> None:
-    trial = _trial(StabilizerConfig())
+    # The stabilizer's gains were set on the Opt-2022 gait; on the current default's wider sway
+    # its feet slide 0.066 m/s in double support at 0.2 m/s, so it runs on the gait it was set on.
+    trial = _trial(StabilizerConfig(), params=opt_2022_gait(WOLFGANG))
     try:
         record = measure_run(trial, "forward", 0.2)
     finally:

@@ -27,6 +27,7 @@ from qwalk.optimize.bench import (
     run_bench,
 )
 from qwalk.optimize.paper import TABLE2, PaperRow
+from qwalk.optimize.storage import open_storage
 from qwalk.optimize.study import (
     MOTPE_STARTUP_TRIALS,
     MULTI_OBJECTIVE_SAMPLERS,
@@ -42,7 +43,6 @@ from qwalk.optimize.study import (
     load_existing_study,
     make_objective,
     make_sampler,
-    open_storage,
     optimize,
     run_to_budget,
     run_worker,

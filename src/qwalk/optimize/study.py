@@ -17,13 +17,9 @@ import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
-from urllib.parse import urlparse
 
 import optuna
-import sqlalchemy.exc
 from optuna.samplers import BaseSampler
-from optuna.storages import BaseStorage, JournalStorage, RDBStorage
-from optuna.storages.journal import JournalFileBackend
 from optuna.study import Study, StudyDirection
 from optuna.trial import FrozenTrial, TrialState
 
@@ -37,6 +33,7 @@ from qwalk.evaluation import (
     scalarize,
 )
 from qwalk.gait import WalkParams
+from qwalk.optimize.storage import GRACE_PERIOD, HEARTBEAT_INTERVAL, open_storage
 from qwalk.robots import Robot, load_robot
 
 N_OBJECTIVES = len(DIRECTIONS)
@@ -49,19 +46,6 @@ SAMPLERS = MULTI_OBJECTIVE_SAMPLERS + SINGLE_OBJECTIVE_SAMPLERS
 
 RECIPE_MULTIVARIATE_TRIALS = 1000
 RECIPE_INDEPENDENT_TRIALS = 500
-
-HEARTBEAT_INTERVAL = 10.0
-"""Seconds between a running trial's heartbeats in an RDB storage."""
-GRACE_PERIOD = 30.0
-"""Seconds without a heartbeat after which a RUNNING trial is failed as stale."""
-
-SQLITE_LOCK_TIMEOUT = 60.0
-"""Seconds an SQLite write waits for another worker's lock (pysqlite's default 5 s can expire on a
-busy machine, and a heartbeat write that fails ends Optuna's heartbeat thread for that trial)."""
-
-STORAGE_ATTEMPTS = 5
-STORAGE_RETRY_SECONDS = 0.5
-"""Back-off step between attempts to open a storage whose schema another worker creates."""
 
 WORKER_ATTR = "worker"
 """User attribute holding "host:pid" of the process that runs a trial."""
@@ -114,63 +98,6 @@ class StudyConfig:
     @property
     def multi_objective(self) -> bool:
         return self.sampler in MULTI_OBJECTIVE_SAMPLERS
-
-
-def open_storage(
-    url: str, *, heartbeat_interval: float = HEARTBEAT_INTERVAL, grace_period: float = GRACE_PERIOD
-) -> BaseStorage:
-    """An Optuna storage for a URL: an RDB URL (sqlite, postgresql, mysql) or a journal file.
-
-    A journal file is written ``journal:///relative/file.log`` (``journal:////absolute/...``,
-    like SQLite URLs) or given as a path ending in
-    ``.log`` or ``.journal``. RDB storages get heartbeats so that a killed worker's trial is failed.
-    """
-    if url.startswith("journal:///") or url.endswith((".log", ".journal")):
-        # As in SQLAlchemy's sqlite URLs: three slashes then a relative path, four for absolute.
-        path = Path(url.removeprefix("journal:///"))
-        if not path.parent.is_dir():
-            raise QwalkError(f"journal storage folder does not exist: {path.parent}")
-        return JournalStorage(JournalFileBackend(str(path)))
-    scheme = urlparse(url).scheme
-    dialect = scheme.split("+")[0]
-    if dialect not in ("sqlite", "postgresql", "mysql"):
-        raise QwalkError(
-            f"bad storage URL {url!r}: use sqlite:///FILE.db, postgresql://USER@HOST/DB, "
-            "mysql://..., or journal:///FILE.log"
-        )
-    if dialect == "sqlite":
-        db_path = Path(url.removeprefix(f"{scheme}:///"))
-        if not url.startswith(f"{scheme}:///") or not db_path.name:
-            raise QwalkError(f"bad storage URL {url!r}: an SQLite URL is sqlite:///path/to/file.db")
-        db_path.parent.mkdir(parents=True, exist_ok=True)
-    return _open_rdb(url, heartbeat_interval=heartbeat_interval, grace_period=grace_period)
-
-
-def _open_rdb(url: str, *, heartbeat_interval: float, grace_period: float) -> RDBStorage:
-    """Open an RDB storage, retrying while another worker is creating the same tables."""
-    engine_kwargs: dict[str, object] = {"pool_pre_ping": True}
-    if url.startswith("sqlite"):
-        engine_kwargs["connect_args"] = {"timeout": SQLITE_LOCK_TIMEOUT}
-    for attempt in range(1, STORAGE_ATTEMPTS + 1):
-        try:
-            return RDBStorage(
-                url,
-                heartbeat_interval=int(heartbeat_interval),
-                grace_period=int(grace_period),
-                engine_kwargs=engine_kwargs,
-            )
-        except ImportError as error:
-            raise QwalkError(f"storage {url!r} needs a database driver: {error}") from error
-        except (sqlalchemy.exc.IntegrityError, sqlalchemy.exc.ProgrammingError) as error:
-            # Workers started together on a new database race to create its schema: the loser
-            # sees a duplicate key or a duplicate table, and finds the schema there next time.
-            failure = error
-            time.sleep(STORAGE_RETRY_SECONDS * attempt)
-        except sqlalchemy.exc.SQLAlchemyError as error:
-            message = str(error).splitlines()[0]
-            raise QwalkError(f"cannot open storage {url!r}: {message}") from error
-    message = str(failure).splitlines()[0]
-    raise QwalkError(f"cannot open storage {url!r}: {message}") from failure
 
 
 def make_sampler(config: StudyConfig, *, worker: int = 0) -> BaseSampler:
