@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from qwalk.evaluation import DIRECTIONS, ProtocolConfig, evaluate, scalarize
+from qwalk.evaluation.runner import NO_SHORTCUTS, Shortcuts, TrialRunner
 from qwalk.robots import load_robot
 
 WOLFGANG = load_robot("wolfgang")
@@ -29,6 +30,7 @@ def _comparable(result) -> dict:  # type: ignore[no-untyped-def]
     data.pop("wall_seconds")
     data.pop("engine_seconds")
     data.pop("ik_seconds")
+    data.pop("physics_seconds")
     return data
 
 
@@ -117,3 +119,59 @@ def test_fast_search_is_never_lower_than_the_paper_where_the_ladder_dips() -> No
     fast = evaluate(WOLFGANG, params, protocol="fast", directions=("sideward",))
     increment = ProtocolConfig().increments["sideward"]
     assert fast.max_speeds["sideward"] >= paper.max_speeds["sideward"] - increment
+
+
+def test_the_fast_ladder_ends_an_overdriven_run_at_once_and_the_paper_does_not() -> None:
+    # At half its rated speed every leg joint of the default walk is "overdriven" in the first
+    # second: the verdict cannot change, so the fast ladder stops there; the paper runs 12 s.
+    strict = ProtocolConfig(overdrive_ratio=0.5)
+    results = {
+        protocol: evaluate(
+            WOLFGANG,
+            WOLFGANG.default_params,
+            protocol=protocol,
+            config=strict,
+            directions=("forward",),
+        )
+        for protocol in ("paper", "fast")
+    }
+    for protocol, result in results.items():
+        forward = [run for run in result.runs if run.direction == "forward"]
+        assert len(forward) == 1, "a fall at the first rung ends the ladder, the fast one too"
+        assert forward[0].reason.startswith("overdriving"), protocol
+    paper, fast = (results[p].runs[-1] for p in ("paper", "fast"))
+    assert paper.seconds == pytest.approx(strict.ramp_seconds + strict.stop_seconds)
+    assert fast.seconds == pytest.approx(strict.ramp[0][0])
+
+
+@pytest.mark.parametrize(("bet_after", "ends_at"), [(None, 10.0), (4.0, 4.0)])
+def test_a_skating_run_ends_when_its_ramp_is_judged(
+    bet_after: float | None, ends_at: float
+) -> None:
+    # Judged at the end of the ramp, it skips the stop (which is not judged for slip); under the
+    # early bet, it ends at the first look after the bet's start.
+    strict = ProtocolConfig(
+        skating_slip_double=0.001, shortcuts=Shortcuts(early_skating_after=bet_after)
+    )
+    trial = TrialRunner(WOLFGANG, WOLFGANG.default_params, strict, 0, shortcuts=strict.shortcuts)
+    try:
+        trial.reinitialise()
+        outcome = trial.run((0.2, 0.0, 0.0))
+    finally:
+        trial.close()
+    assert outcome.fell and outcome.reason.startswith("skating: double-support")
+    assert trial.sim_seconds == pytest.approx(ends_at)
+
+
+def test_planned_air_steps_put_the_robot_down_as_the_stepped_ones_do() -> None:
+    poses = []
+    for shortcuts in (NO_SHORTCUTS, Shortcuts()):
+        trial = TrialRunner(
+            WOLFGANG, WOLFGANG.default_params, ProtocolConfig(), 0, shortcuts=shortcuts
+        )
+        try:
+            trial.reinitialise()
+            poses.append(trial.env.data.qpos.copy())
+        finally:
+            trial.close()
+    assert poses[0] == pytest.approx(poses[1], abs=1e-4)

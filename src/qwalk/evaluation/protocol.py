@@ -28,7 +28,7 @@ import numpy as np
 
 from qwalk.control import StabilizerConfig
 from qwalk.evaluation.plausibility import Plausibility
-from qwalk.evaluation.runner import ProtocolConfig, TrialRunner, _RunOutcome
+from qwalk.evaluation.runner import NO_SHORTCUTS, ProtocolConfig, TrialRunner, _RunOutcome
 from qwalk.gait import WalkParams
 from qwalk.robots import Robot, load_robot
 
@@ -84,6 +84,8 @@ class RunRecord:
     reason: str = ""
     plausibility: Plausibility | None = None
     """Slip, servo and flight figures of the run's ramp (None: it failed before a tick)."""
+    seconds: float = 0.0
+    """Simulated time of the run, to its end or its fall [s]."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -100,6 +102,8 @@ class EvaluationResult:
     """Wall time of the walk engine (and a stabilizer) within `wall_seconds` [s]."""
     ik_seconds: float = 0.0
     """Wall time of the leg IK within `wall_seconds` [s]."""
+    physics_seconds: float = 0.0
+    """Wall time of the open-loop physics rollouts within `wall_seconds` [s]."""
     reason: str = ""
 
     @property
@@ -137,6 +141,7 @@ def measure_run(trial: TrialRunner, name: str, speed: float) -> RunRecord:
     """One run of direction ``name`` at ``speed``; a simulation error is a fall, never raised."""
     unit = DIRECTIONS[name]
     command = tuple(speed * u for u in unit)
+    before = trial.sim_seconds
     try:
         outcome = trial.run(command)  # type: ignore[arg-type]
     except (FloatingPointError, mujoco.FatalError) as error:
@@ -163,31 +168,17 @@ def measure_run(trial: TrialRunner, name: str, speed: float) -> RunRecord:
         yaw_drift=yaw_drift,
         reason=outcome.reason,
         plausibility=outcome.plausibility,
+        seconds=round(trial.sim_seconds - before, 6),
     )
 
 
 def _judge_plausibility(outcome: _RunOutcome, config: ProtocolConfig) -> _RunOutcome:
-    """``outcome`` as a fall if its figures break a limit of the config: feet that slip in single
-    or double support ("skating"), or a leg joint beyond its rated speed ("overdriving")."""
+    """``outcome`` as a fall if a real robot could not walk it (:meth:`ProtocolConfig.verdict`)."""
     figures = outcome.plausibility
     if outcome.fell or figures is None:
         return outcome
-    if figures.slip_single > config.skating_slip_single:
-        reason = _slip_reason("single", figures.slip_single, config.skating_slip_single)
-    elif figures.slip_double > config.skating_slip_double:
-        reason = _slip_reason("double", figures.slip_double, config.skating_slip_double)
-    elif figures.peak_speed_ratio > config.overdrive_ratio:
-        reason = (
-            f"overdriving: leg joint at {figures.peak_speed_ratio:.2f} x its rated speed, "
-            f"above {config.overdrive_ratio:g}"
-        )
-    else:
-        return outcome
-    return replace(outcome, fell=True, reason=reason)
-
-
-def _slip_reason(support: str, slip: float, limit: float) -> str:
-    return f"skating: {support}-support slip {slip:.3f} m/s above {limit:g} m/s"
+    reason = config.verdict(figures)
+    return replace(outcome, fell=True, reason=reason) if reason else outcome
 
 
 def _climb(
@@ -204,7 +195,7 @@ def _climb(
         record = measure_run(trial, name, k * increment)
         runs.append(record)
         if record.fell:
-            trial.reinitialise()
+            trial.fell()
             return best, best_k, True
         if record.achieved < best:
             return best, best_k, True
@@ -231,9 +222,11 @@ def _ladder_fast(trial: TrialRunner, name: str, runs: list[RunRecord]) -> float:
     coarse = range(1, top + 1, FAST_STRIDE)
     best, best_k, stopped = _climb(trial, name, coarse, runs, 0.0)
     if stopped and not runs[-1].fell:
-        trial.reset_pose()  # a fall re-initialised the robot already
-    fine = range(best_k + 1, min(best_k + FAST_STRIDE, top + 1))
-    best, _, _ = _climb(trial, name, fine, runs, best)
+        trial.reset_pose()  # after a fall the next run re-initialises the robot
+    # The rungs between the best coarse one and the one that stopped the climb; none if the
+    # first rung stopped it (running it again would repeat the same run).
+    end = (best_k + FAST_STRIDE if best_k else 1) if stopped else top + 1
+    best, _, _ = _climb(trial, name, range(best_k + 1, min(end, top + 1)), runs, best)
     return best
 
 
@@ -262,7 +255,8 @@ def evaluate(
     robot = load_robot(robot) if isinstance(robot, str) else robot
     config = config or ProtocolConfig()
     start = time.perf_counter()
-    trial = TrialRunner(robot, params, config, seed, stabilizer)
+    shortcuts = config.shortcuts if protocol == "fast" else NO_SHORTCUTS
+    trial = TrialRunner(robot, params, config, seed, stabilizer, shortcuts)
     runs: list[RunRecord] = []
     max_speeds = dict.fromkeys(DIRECTIONS, 0.0)
     try:
@@ -284,5 +278,6 @@ def evaluate(
         wall_seconds=time.perf_counter() - start,
         engine_seconds=trial.engine_us / 1e6,
         ik_seconds=trial.ik_us / 1e6,
+        physics_seconds=trial.physics_us / 1e6,
         reason="" if not standing.fell else f"not standing: {standing.reason}",
     )

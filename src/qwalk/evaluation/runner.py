@@ -9,6 +9,7 @@ Either way the plausibility sensors' row of every tick is kept
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 
 import mujoco
@@ -30,10 +31,52 @@ run, so each segment is one batch. A batch has a fixed cost; 1 s chunks made a g
 9 % slower (4.24 s against 3.87 s). A robot that falls early wastes at most the rest of its
 segment's planning, and the first segments of a run last 1 s."""
 
+AIR_COMMAND = (0.1, 0.0, 0.0)
+"""Walk command of the steps in the air of a re-initialisation (vx [m/s], vy, wz)."""
 AIR_HEIGHT = 1.0
 """Trunk height of the steps in the air [m]: far from the floor for any robot here."""
+MIN_JUDGED_SHARE = 0.05
+"""A support phase is judged for skating only if it covers this share of the run's ticks [-]: a
+standing robot dropped onto the grass lands on one foot for a tick or two, fast, and that is not
+single support worth the name."""
 RESET_HEIGHT_OFFSET = 0.005
 """Drop height of a reset [m]: the soles start just above the grass instead of inside it."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class Shortcuts:
+    """How a run of the ``fast`` ladder ends as soon as its verdict is known (issue 16).
+
+    Open loop, a run is checked between pieces of at most :attr:`piece_seconds` of its ramp. A
+    verdict that the rest of the run cannot change ends it at once: a leg joint past the overdrive
+    limit (the peak only grows), and, at the end of the ramp, slip above a skating limit (the stop
+    after the ramp is not judged for slip). Slip above ``early_skating_margin`` times a skating
+    limit ends it from ``early_skating_after`` seconds into the ramp on: the rest of the ramp
+    could still bring the mean under the limit, so this one is a bet, measured by ``qwalk bench
+    --section trial``. The ``paper`` protocol takes none of them.
+    """
+
+    piece_seconds: float = 2.0
+    end_overdriven: bool = True
+    end_skating_at_ramp_end: bool = True
+    early_skating_after: float | None = 4.0
+    """Ramp seconds after which a run that slips ``early_skating_margin`` times the limit ends;
+    None: never."""
+    early_skating_margin: float = 1.5
+    plan_air_steps: bool = True
+    """Re-initialise with the air steps planned and simulated in one rollout per cycle instead of
+    tick by tick through ``env.step`` (the same targets within the IK's tolerance, a quarter of
+    the cost; a fall costs a re-initialisation, and most runs of a strict trial are falls)."""
+
+
+NO_SHORTCUTS = Shortcuts(
+    piece_seconds=float("inf"),
+    end_overdriven=False,
+    end_skating_at_ramp_end=False,
+    early_skating_after=None,
+    plan_air_steps=False,
+)
+"""The paper's runs: every run goes to its end."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -84,6 +127,9 @@ class ProtocolConfig:
     could not run it. 5 % above the figure leaves room for the back-driven overshoot of a foot
     strike; the old model's knees reached twice their rating."""
 
+    shortcuts: Shortcuts = field(default_factory=Shortcuts)
+    """What the ``fast`` ladder may cut short."""
+
     @property
     def distance_factor(self) -> float:
         """Integral of the ramp fractions [s]: 7.5 s for the paper's ramp."""
@@ -92,6 +138,31 @@ class ProtocolConfig:
     @property
     def ramp_seconds(self) -> float:
         return sum(duration for duration, _ in self.ramp)
+
+    def verdict(self, figures: Plausibility, *, slip_margin: float = 1.0) -> str:
+        """Why a real robot could not walk a run with these figures ("" if it could): feet that
+        slip above ``slip_margin`` times a skating limit, or a leg joint beyond its rated speed."""
+        single_share = 1.0 - figures.double_share - figures.flight_share
+        if (
+            single_share >= MIN_JUDGED_SHARE
+            and figures.slip_single > slip_margin * self.skating_slip_single
+        ):
+            return _slip_reason("single", figures.slip_single, self.skating_slip_single)
+        if (
+            figures.double_share >= MIN_JUDGED_SHARE
+            and figures.slip_double > slip_margin * self.skating_slip_double
+        ):
+            return _slip_reason("double", figures.slip_double, self.skating_slip_double)
+        if figures.peak_speed_ratio > self.overdrive_ratio:
+            return (
+                f"overdriving: leg joint at {figures.peak_speed_ratio:.2f} x its rated speed, "
+                f"above {self.overdrive_ratio:g}"
+            )
+        return ""
+
+
+def _slip_reason(support: str, slip: float, limit: float) -> str:
+    return f"skating: {support}-support slip {slip:.3f} m/s above {limit:g} m/s"
 
 
 class TrialRunner:
@@ -104,8 +175,10 @@ class TrialRunner:
         config: ProtocolConfig,
         seed: int,
         stabilizer: StabilizerConfig | None = None,
+        shortcuts: Shortcuts = NO_SHORTCUTS,
     ) -> None:
         self.robot = robot
+        self.shortcuts = shortcuts
         self.params = params
         self.config = config
         self.env = QuinticWalkEnv(robot=robot, control_hz=config.control_hz)
@@ -114,8 +187,8 @@ class TrialRunner:
         )
         self.seed = seed
         self.sim_seconds = 0.0
-        self.engine_us = self.ik_us = 0.0
-        """Wall time of the engine and of the IK over all runs so far [µs]."""
+        self.engine_us = self.ik_us = self.physics_us = 0.0
+        """Wall time of the engine, of the IK and of the physics over all runs so far [µs]."""
         self._last_yaw = 0.0
         """Heading of the trunk at the last tick [rad]."""
         self._yaw_total = 0.0
@@ -137,6 +210,12 @@ class TrialRunner:
         self._rows = RunRows(PlausibilitySensors.from_model(model), self.env.dt)
         """The plausibility sensors' rows of the current run (while :attr:`_recording`)."""
         self._recording = False
+        self._fallen = False
+        """A fall awaits its re-initialisation (done before the next run, none after the last)."""
+
+    def fell(self) -> None:
+        """Note a fall: the robot is re-initialised before whatever comes next."""
+        self._fallen = True
 
     def reinitialise(self) -> None:
         """Step in the air without gravity, then put the robot down in the pose of the params.
@@ -144,15 +223,20 @@ class TrialRunner:
         The air steps bring the joints into the walk's own posture for this parameter set, so the
         first run starts as every later one does (the reference's initialisation).
         """
+        self._fallen = False
         env, model = self.env, self.env.model
         obs, _ = env.reset(seed=self.seed, options={"params": self.params})
         self.controller.reset()
         model.opt.gravity[:] = 0.0
         env.place_base(height=AIR_HEIGHT, pitch=self.params.trunk_pitch)
         steps_per_cycle = max(1, round(1.0 / (self.params.freq * env.dt)))
+        planned = self.shortcuts.plan_air_steps and self.controller.stabilizer is None
         for cycle in range(self.config.air_cycles):
-            env.set_command(0.1, 0.0, 0.0)
+            env.set_command(*AIR_COMMAND)
             self.controller.stop = cycle == self.config.air_cycles - 1
+            if planned:
+                self._simulate(self.controller.plan(steps_per_cycle, AIR_COMMAND)[0])
+                continue
             for _ in range(steps_per_cycle):
                 obs, *_ = env.step(self.controller.act(obs))
         self.controller.stop = True
@@ -160,7 +244,11 @@ class TrialRunner:
         self.reset_pose()
 
     def reset_pose(self) -> None:
-        """Put the trunk at (0, 0, trunk_height + drop) pitched by trunk_pitch; keep the joints."""
+        """Put the trunk at (0, 0, trunk_height + drop) pitched by trunk_pitch; keep the joints
+        (after a fall: re-initialise instead)."""
+        if self._fallen:
+            self.reinitialise()
+            return
         height = self.params.trunk_height + RESET_HEIGHT_OFFSET
         self.env.place_base(height=height, pitch=self.params.trunk_pitch)
 
@@ -175,13 +263,15 @@ class TrialRunner:
         joint after every tick. The plausibility figures cover the ramp (the standing test:
         all of it), not the stop after it.
         """
+        if self._fallen:
+            self.reinitialise()
         env, config = self.env, self.config
         data, root = env.data, self._root
         standing = not any(command)
         schedule = (
             [(config.standing_seconds, 0.0)]
             if standing
-            else [*config.ramp, (config.stop_seconds, 0.0)]
+            else [*self._pieces(config.ramp), (config.stop_seconds, 0.0)]
         )
         self.controller.stop = standing
         start_pos = data.qpos[root : root + 3].copy()
@@ -190,13 +280,16 @@ class TrialRunner:
         self._time = data.time
         step = self._step_closed_loop if self.controller.stabilizer else self._step_open_loop
         self._rows.clear()
-        tick = 0
+        tick, ramp_time = 0, 0.0
         for duration, fraction in schedule:
             if fraction == 0.0:
                 self.controller.stop = True
             self._recording = standing or fraction != 0.0
             ticks, reason = step(tuple(fraction * c for c in command), round(duration / env.dt))
             tick += ticks
+            if not reason and not standing and fraction != 0.0:
+                ramp_time += duration
+                reason = self._decided(ramp_time)
             if reason:
                 self.sim_seconds += tick * env.dt
                 return _RunOutcome(np.zeros(3), 0.0, True, reason, self._rows.figures())
@@ -205,6 +298,36 @@ class TrialRunner:
         heading = rotation_z(-start_yaw) @ travelled
         return _RunOutcome(heading, self._yaw_total, False, "", self._rows.figures())
 
+    def _pieces(self, ramp: tuple[tuple[float, float], ...]) -> list[tuple[float, float]]:
+        """The ramp's segments cut into pieces of at most ``shortcuts.piece_seconds``, between
+        which :meth:`_decided` looks at the run (the paper's runs: the segments unchanged)."""
+        longest = self.shortcuts.piece_seconds
+        pieces = []
+        for duration, fraction in ramp:
+            count = max(1, int(np.ceil(duration / longest - 1e-9)))
+            pieces += [(duration / count, fraction)] * count
+        return pieces
+
+    def _decided(self, ramp_time: float) -> str:
+        """The verdict of the rows so far, where the rest of the run cannot change it (or, under
+        the early-skating bet, is unlikely to): "" while the run goes on."""
+        shortcuts, config = self.shortcuts, self.config
+        at_end = ramp_time >= config.ramp_seconds - 1e-9
+        early = shortcuts.early_skating_after
+        betting = early is not None and ramp_time >= early - 1e-9 and not at_end
+        if not (shortcuts.end_overdriven or betting or shortcuts.end_skating_at_ramp_end):
+            return ""
+        figures = self._rows.figures()
+        if figures is None:
+            return ""
+        if shortcuts.end_overdriven and figures.peak_speed_ratio > config.overdrive_ratio:
+            return config.verdict(figures, slip_margin=float("inf"))
+        if at_end and shortcuts.end_skating_at_ramp_end:
+            return config.verdict(figures)
+        if betting:
+            return config.verdict(figures, slip_margin=shortcuts.early_skating_margin)
+        return ""
+
     def _step_open_loop(self, command: tuple[float, ...], n: int) -> tuple[int, str]:
         """``n`` ticks at ``command``; (ticks run, reason of a fall or "").
 
@@ -212,21 +335,14 @@ class TrialRunner:
         per tick; its tick states are checked afterwards, and a fall ends the run at the tick
         where it happened.
         """
-        model, data, substeps = self.env.model, self.env.data, self.env.n_substeps
+        substeps = self.env.n_substeps
         done = 0
         while done < n:
             chunk = min(PLAN_CHUNK, n - done)
             actions, ik_errors = self.controller.plan(chunk, command)  # type: ignore[arg-type]
             self.engine_us += self.controller.engine_us * chunk
             self.ik_us += self.controller.ik_us * chunk
-            mujoco.mj_getState(model, data, self._state, _STATE)
-            states, sensordata = self._rollout.rollout(
-                model,
-                data,
-                self._state[None],
-                np.repeat(actions, substeps, axis=0)[None],
-                initial_warmstart=data.qacc_warmstart[None],
-            )
+            states, sensordata = self._simulate(actions)
             tick_states = states[0, substeps - 1 :: substeps]
             ticks, reason = self._check(tick_states, ik_errors)
             if self._recording:  # the sensors of each tick's last step (module docstring)
@@ -237,6 +353,23 @@ class TrialRunner:
             if reason:
                 return done, reason
         return done, ""
+
+    def _simulate(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Step the physics through (ticks, nu) control targets with ``mujoco.rollout``, from the
+        state of ``env.data``, which holds the last one afterwards; (states, sensordata) of every
+        physics step."""
+        model, data, substeps = self.env.model, self.env.data, self.env.n_substeps
+        mujoco.mj_getState(model, data, self._state, _STATE)
+        start = time.perf_counter()
+        states, sensordata = self._rollout.rollout(
+            model,
+            data,
+            self._state[None],
+            np.repeat(actions, substeps, axis=0)[None],
+            initial_warmstart=data.qacc_warmstart[None],
+        )
+        self.physics_us += (time.perf_counter() - start) * 1e6
+        return states, sensordata
 
     def _step_closed_loop(self, command: tuple[float, ...], n: int) -> tuple[int, str]:
         """``n`` ticks of the stabilized controller, which reads the observation every tick."""

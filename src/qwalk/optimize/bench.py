@@ -17,6 +17,8 @@ from qwalk.optimize.baseline import STUDIES, Summary
 from qwalk.optimize.study import StudyConfig, run_to_budget, snapshot
 
 if TYPE_CHECKING:
+    from optuna.trial import FrozenTrial
+
     from qwalk.robots import Robot
 
 __all__ = ["SECTIONS", "bench_engine", "bench_loop", "bench_recipe", "bench_trial", "run_bench"]
@@ -151,7 +153,7 @@ def bench_trial(robot: str = "wolfgang", trials: int = 20, seed: int = 0) -> dic
     ticks = fast.sim_seconds * ProtocolConfig().control_hz
     engine_us, ik_us = fast.engine_seconds / ticks * 1e6, fast.ik_seconds / ticks * 1e6
     other_us = fast.wall_seconds / ticks * 1e6 - engine_us - ik_us
-    wall, sim, _ = _timed_study(robot, "mmotpe", trials=trials, jobs=1, seed=seed)
+    wall, sim, _, stored = _timed_study(robot, "mmotpe", trials=trials, jobs=1, seed=seed)
     mean_trial = wall / trials
     return {
         "robot": robot,
@@ -170,7 +172,42 @@ def bench_trial(robot: str = "wolfgang", trials: int = 20, seed: int = 0) -> dic
         "trial_controller_over_physics": (engine_us + ik_us) / other_us,
         "trial_controller_over_raw_physics": (engine_us + ik_us) / raw_physics_us,
         "projected_recipe_h": mean_trial * RECIPE_TRIALS / RECIPE_WORKERS / 3600.0,
+        "good_trial_physics_share": fast.physics_seconds / fast.wall_seconds,
+        "good_trial_controller_share": (fast.engine_seconds + fast.ik_seconds) / fast.wall_seconds,
+        "good_trial_python_share": 1.0
+        - (fast.physics_seconds + fast.engine_seconds + fast.ik_seconds) / fast.wall_seconds,
+        "study_sim_s_per_trial": sim / trials,
+        "study_sim_share": sim_breakdown(stored),
     }
+
+
+RUN_KINDS = ("standing", "walked", "fell", "skating", "overdriving", "other")
+
+
+def sim_breakdown(trials: list[FrozenTrial]) -> dict[str, float]:
+    """Share of the simulated seconds of ``trials`` per kind of run, from their stored runs.
+
+    A run "walked", or it is a fall: "fell" (trunk tilt or height), "skating", "overdriving" or
+    "other" (IK, divergence). The standing test is what the runs leave of a trial's seconds.
+    """
+    seconds = dict.fromkeys(RUN_KINDS, 0.0)
+    for trial in trials:
+        ran = 0.0
+        for name in ("forward", "backward", "sideward", "turn"):
+            runs = trial.user_attrs.get(f"{name}_runs") or []
+            for run in runs:
+                seconds[_run_kind(run)] += run.get("seconds", 0.0)
+                ran += run.get("seconds", 0.0)
+        seconds["standing"] += max(0.0, trial.user_attrs.get("sim_seconds", 0.0) - ran)
+    total = sum(seconds.values()) or 1.0
+    return {kind: value / total for kind, value in seconds.items()}
+
+
+def _run_kind(run: dict) -> str:
+    if not run["fell"]:
+        return "walked"
+    reason = run["reason"].split(":")[0]
+    return reason if reason in ("fell", "skating", "overdriving") else "other"
 
 
 def bench_recipe(robot: str = "wolfgang", trials: int = 50, jobs: int = 2, seed: int = 0) -> dict:
@@ -181,7 +218,7 @@ def bench_recipe(robot: str = "wolfgang", trials: int = 50, jobs: int = 2, seed:
     baseline (``studies/<robot>/summary.yaml``), its measured wall time and trial count are
     reported beside it: the real recipe, not a projection.
     """
-    wall, sim, final = _timed_study(robot, "recipe", trials=trials, jobs=jobs, seed=seed)
+    wall, sim, final, _ = _timed_study(robot, "recipe", trials=trials, jobs=jobs, seed=seed)
     figures = {
         "robot": robot,
         "trials": trials,
@@ -202,7 +239,8 @@ def bench_recipe(robot: str = "wolfgang", trials: int = 50, jobs: int = 2, seed:
 
 
 def _timed_study(robot: str, sampler: str, *, trials: int, jobs: int, seed: int) -> tuple:
-    """Run a fresh study in a temporary journal: (wall [s], simulated [s], final Progress)."""
+    """Run a fresh study in a temporary journal: (wall [s], simulated [s], final Progress,
+    its trials)."""
     with tempfile.TemporaryDirectory() as folder:
         config = StudyConfig(
             robot=robot,
@@ -215,9 +253,10 @@ def _timed_study(robot: str, sampler: str, *, trials: int, jobs: int, seed: int)
         start = time.perf_counter()
         study = run_to_budget(config)
         wall = time.perf_counter() - start
-        sim = sum(trial.user_attrs.get("sim_seconds", 0.0) for trial in study.get_trials())
+        trials = study.get_trials()
+        sim = sum(trial.user_attrs.get("sim_seconds", 0.0) for trial in trials)
         final = snapshot(study)
-    return wall, sim, final
+    return wall, sim, final, trials
 
 
 SECTIONS: dict[str, Callable[..., dict]] = {

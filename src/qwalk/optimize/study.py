@@ -233,6 +233,7 @@ def _store_details(trial: optuna.Trial, params: WalkParams, result: EvaluationRe
                     "sideways_drift": round(run.sideways_drift, 4),
                     "yaw_drift": round(run.yaw_drift, 4),
                     "reason": run.reason,
+                    "seconds": round(run.seconds, 3),
                     "plausibility": _rounded(run.plausibility),
                 }
                 for run in runs
