@@ -3,9 +3,13 @@ speed targets are the benchmark's to show, not a test's)."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
-from qwalk.optimize import STUDIES, Summary, bench_recipe, bench_trial
+from qwalk.cli.main import main
+from qwalk.optimize import STUDIES, Summary, bench_recipe, bench_trial, fast_against_paper
+from qwalk.robots import load_robot
 
 pytestmark = pytest.mark.slow
 
@@ -26,3 +30,20 @@ def test_the_recipe_section_runs_two_workers_and_reads_the_committed_study() -> 
     assert figures["core_s_per_trial"] == pytest.approx(2 * figures["mean_wall_s_per_trial"])
     summary = Summary.from_yaml(STUDIES / "wolfgang" / "summary.yaml")
     assert figures["committed_study_wall_h"] == summary.wall_hours
+
+
+def test_the_agreement_rescores_a_fast_study_with_the_papers_ladder(tmp_path: Path) -> None:
+    url = f"journal:///{tmp_path}/fast.log"
+    defaults = tmp_path / "defaults.yaml"
+    load_robot("wolfgang").default_params.to_yaml(defaults)
+    args = ["optimize", "--robot", "wolfgang", "--storage", url, "--sampler", "random"]
+    assert main([*args, "--trials", "3", "--enqueue", str(defaults)]) == 0
+    figures = fast_against_paper("wolfgang", "wolfgang-random", url, trials=3, jobs=1)
+    assert figures.trials == 3
+    # The enqueued defaults walk: both ladders find a speed, the paper's with more seconds.
+    assert figures.best_fast > 0.0 and figures.best_paper > 0.0
+    assert figures.best_difference == pytest.approx(
+        abs(figures.best_fast - figures.best_paper) / figures.best_paper
+    )
+    assert 0.0 <= figures.within_one_increment <= 1.0
+    assert figures.sim_seconds_fast < figures.sim_seconds_paper

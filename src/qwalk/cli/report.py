@@ -144,7 +144,18 @@ def bench_table(report: dict) -> Table:
         if not isinstance(figures, dict):
             table.add_row(section, str(figures))
             continue
-        for name, value in figures.items():
+        for name, value in _flat(figures, section):
             shown = f"{value:.4g}" if isinstance(value, float) else str(value)
-            table.add_row(f"{section}.{name}", shown)
+            table.add_row(name, shown)
     return table
+
+
+def _flat(figures: dict, prefix: str) -> list[tuple[str, object]]:
+    """(dotted name, value) of every leaf of nested figures."""
+    rows: list[tuple[str, object]] = []
+    for name, value in figures.items():
+        if isinstance(value, dict):
+            rows += _flat(value, f"{prefix}.{name}")
+        else:
+            rows.append((f"{prefix}.{name}", value))
+    return rows

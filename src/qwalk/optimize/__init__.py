@@ -4,6 +4,7 @@ the paper's figures and the benchmarks behind ``qwalk bench``.
 The only layer besides the CLI that imports Optuna. Never imports ``qwalk.cli``.
 """
 
+from qwalk.optimize.agreement import Agreement, fast_against_paper
 from qwalk.optimize.baseline import (
     CANDIDATES,
     GUARD_RATIO,
@@ -64,6 +65,7 @@ __all__ = [
     "SINGLE_OBJECTIVE_SAMPLERS",
     "STUDIES",
     "TABLE2",
+    "Agreement",
     "GuardResult",
     "OptimizeResult",
     "PaperRow",
@@ -80,6 +82,7 @@ __all__ = [
     "compare_samplers",
     "create_study",
     "fail_orphaned_trials",
+    "fast_against_paper",
     "guard",
     "load_existing_study",
     "machine",

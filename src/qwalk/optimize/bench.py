@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 
 from qwalk.errors import QwalkError
 from qwalk.gait import WalkEngine, WalkParams
+from qwalk.optimize.agreement import fast_against_paper
 from qwalk.optimize.baseline import STUDIES, Summary
 from qwalk.optimize.study import StudyConfig, run_to_budget, snapshot
 
@@ -21,7 +22,15 @@ if TYPE_CHECKING:
 
     from qwalk.robots import Robot
 
-__all__ = ["SECTIONS", "bench_engine", "bench_loop", "bench_recipe", "bench_trial", "run_bench"]
+__all__ = [
+    "SECTIONS",
+    "bench_agreement",
+    "bench_engine",
+    "bench_loop",
+    "bench_recipe",
+    "bench_trial",
+    "run_bench",
+]
 
 RECIPE_TRIALS = 1500
 """The paper's recipe: 1000 multivariate + 500 independent MOTPE trials."""
@@ -259,12 +268,26 @@ def _timed_study(robot: str, sampler: str, *, trials: int, jobs: int, seed: int)
     return wall, sim, final, trials
 
 
+def bench_agreement(robot: str = "wolfgang", trials: int = 200, jobs: int = 2) -> dict:
+    """The fast ladder against the paper's on the first ``trials`` trials of the robot's
+    committed recipe (``studies/<robot>/recipe.log``; gunzip the committed ``.log.gz`` first)."""
+    journal = STUDIES / robot / "recipe.log"
+    if not journal.is_file():
+        raise QwalkError(f"no study journal {journal}: gunzip -k {journal}.gz first")
+    storage = f"journal:///{journal}"
+    figures = fast_against_paper(robot, f"{robot}-recipe", storage, trials=trials, jobs=jobs)
+    return {"robot": robot, **figures.to_dict()}
+
+
 SECTIONS: dict[str, Callable[..., dict]] = {
     "engine": lambda robot: bench_engine(),
     "loop": lambda robot: bench_loop(robot),
     "trial": lambda robot: bench_trial(robot),
     "recipe": lambda robot: bench_recipe(robot),
+    "agreement": lambda robot: bench_agreement(robot),
 }
+DEFAULT_SECTIONS = ("engine", "loop", "trial", "recipe")
+"""What ``qwalk bench`` runs without ``--section``: ``agreement`` needs a study journal."""
 
 
 def machine() -> dict:
@@ -278,7 +301,7 @@ def machine() -> dict:
 
 def run_bench(sections: list[str] | None = None, robot: str = "wolfgang") -> dict:
     """Run the named sections (all by default) and return their figures with the machine."""
-    chosen = sections or list(SECTIONS)
+    chosen = sections or list(DEFAULT_SECTIONS)
     unknown = [name for name in chosen if name not in SECTIONS]
     if unknown:
         raise QwalkError(f"unknown bench section {unknown[0]!r}; choose from {', '.join(SECTIONS)}")

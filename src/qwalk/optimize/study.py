@@ -187,6 +187,8 @@ def create_study(config: StudyConfig, *, worker: int = 0) -> Study:
     if worker == 0:
         study.set_user_attr("robot", config.robot)
         study.set_user_attr("sampler", config.sampler)
+        study.set_user_attr("protocol", config.protocol)
+        study.set_user_attr("seed", config.seed)
         if config.multi_objective:
             study.set_metric_names(list(DIRECTIONS))
     return study

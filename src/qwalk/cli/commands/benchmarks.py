@@ -13,7 +13,9 @@ def register_bench(commands: options.Commands) -> None:
     bench = commands.add_parser("bench", help="performance figures")
     options.add_robot(bench)
     bench.add_argument(
-        "--section", action="append", help="engine, loop, trial, recipe (default: all)"
+        "--section",
+        action="append",
+        help="engine, loop, trial, recipe (default: these four), agreement",
     )
     bench.add_argument(
         "--table", action="store_true", help="markdown table of every committed baseline"
