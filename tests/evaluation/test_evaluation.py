@@ -122,9 +122,9 @@ def test_fast_search_is_never_lower_than_the_paper_where_the_ladder_dips() -> No
 
 
 def test_the_fast_ladder_ends_an_overdriven_run_at_once_and_the_paper_does_not() -> None:
-    # At half its rated speed every leg joint of the default walk is "overdriven" in the first
+    # At a tenth of its rated speed every leg joint of the default walk is "overdriven" in the first
     # second: the verdict cannot change, so the fast ladder stops there; the paper runs 12 s.
-    strict = ProtocolConfig(overdrive_ratio=0.5)
+    strict = ProtocolConfig(overdrive_ratio=0.1)
     results = {
         protocol: evaluate(
             WOLFGANG,
@@ -136,6 +136,7 @@ def test_the_fast_ladder_ends_an_overdriven_run_at_once_and_the_paper_does_not()
         for protocol in ("paper", "fast")
     }
     for protocol, result in results.items():
+        assert result.standing, "the standing test's fast joints are the drop's, not judged"
         forward = [run for run in result.runs if run.direction == "forward"]
         assert len(forward) == 1, "a fall at the first rung ends the ladder, the fast one too"
         assert forward[0].reason.startswith("overdriving"), protocol

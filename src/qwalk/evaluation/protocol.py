@@ -146,7 +146,7 @@ def measure_run(trial: TrialRunner, name: str, speed: float) -> RunRecord:
         outcome = trial.run(command)  # type: ignore[arg-type]
     except (FloatingPointError, mujoco.FatalError) as error:
         outcome = _RunOutcome(np.zeros(3), 0.0, True, f"diverged: {error}", None)
-    outcome = _judge_plausibility(outcome, trial.config)
+    outcome = _judge_plausibility(outcome, trial.config, standing=speed == 0.0)
     factor = trial.config.distance_factor
     if name == "turn":
         achieved, side, yaw_drift = (
@@ -172,12 +172,14 @@ def measure_run(trial: TrialRunner, name: str, speed: float) -> RunRecord:
     )
 
 
-def _judge_plausibility(outcome: _RunOutcome, config: ProtocolConfig) -> _RunOutcome:
+def _judge_plausibility(
+    outcome: _RunOutcome, config: ProtocolConfig, *, standing: bool
+) -> _RunOutcome:
     """``outcome`` as a fall if a real robot could not walk it (:meth:`ProtocolConfig.verdict`)."""
     figures = outcome.plausibility
     if outcome.fell or figures is None:
         return outcome
-    reason = config.verdict(figures)
+    reason = config.verdict(figures, standing=standing)
     return replace(outcome, fell=True, reason=reason) if reason else outcome
 
 

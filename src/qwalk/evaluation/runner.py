@@ -139,9 +139,13 @@ class ProtocolConfig:
     def ramp_seconds(self) -> float:
         return sum(duration for duration, _ in self.ramp)
 
-    def verdict(self, figures: Plausibility, *, slip_margin: float = 1.0) -> str:
+    def verdict(
+        self, figures: Plausibility, *, slip_margin: float = 1.0, standing: bool = False
+    ) -> str:
         """Why a real robot could not walk a run with these figures ("" if it could): feet that
-        slip above ``slip_margin`` times a skating limit, or a leg joint beyond its rated speed."""
+        slip above ``slip_margin`` times a skating limit, or a leg joint beyond its rated speed.
+        The standing test is judged for slip only: its fastest joints are those of the drop onto
+        the grass, which no servo drives."""
         single_share = 1.0 - figures.double_share - figures.flight_share
         if (
             single_share >= MIN_JUDGED_SHARE
@@ -153,7 +157,7 @@ class ProtocolConfig:
             and figures.slip_double > slip_margin * self.skating_slip_double
         ):
             return _slip_reason("double", figures.slip_double, self.skating_slip_double)
-        if figures.peak_speed_ratio > self.overdrive_ratio:
+        if not standing and figures.peak_speed_ratio > self.overdrive_ratio:
             return (
                 f"overdriving: leg joint at {figures.peak_speed_ratio:.2f} x its rated speed, "
                 f"above {self.overdrive_ratio:g}"
