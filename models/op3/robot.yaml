@@ -94,9 +94,12 @@ ik_seed:
 # are Wolfgang's Opt-2022 values; lengths are the OP3's (trunk 0.21 m, feet 0.10 m apart), the
 # trunk does not bob (trunk_z_movement 0). x_bias cancels a forward creep when stepping in place;
 # y_speed_multiplier makes up for the lateral slip on grass.
+# A longer double support and a wider sway than Opt-2022: with its 3 % double support the feet
+# slid 0.057 m/s in double support at 0.2 m/s and 0.054 sideways, above the skating limit (the
+# backward walk still slides 0.064 m/s at 0.05 m/s; the optimizer finds its own).
 default_params:
   freq: 1.98138
-  double_support_ratio: 0.03192
+  double_support_ratio: 0.2     # Opt-2022: 0.03192 (see above)
   foot_distance: 0.10
   foot_rise: 0.05
   trunk_height: 0.21
@@ -104,7 +107,7 @@ default_params:
   trunk_pitch_p_coef_forward: 0.22241
   trunk_pitch_p_coef_turn: 0.16552
   trunk_phase: -0.00477
-  trunk_swing: 0.26477
+  trunk_swing: 0.4              # Opt-2022: 0.26477 (see above)
   trunk_x_offset: -0.01
   trunk_y_offset: 0.0
   trunk_z_movement: 0.0
