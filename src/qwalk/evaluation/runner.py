@@ -47,13 +47,15 @@ RESET_HEIGHT_OFFSET = 0.005
 class Shortcuts:
     """How a run of the ``fast`` ladder ends as soon as its verdict is known (issue 16).
 
-    Open loop, a run is checked between pieces of at most :attr:`piece_seconds` of its ramp. A
-    verdict that the rest of the run cannot change ends it at once: a leg joint past the overdrive
-    limit (the peak only grows), and, at the end of the ramp, slip above a skating limit (the stop
-    after the ramp is not judged for slip). Slip above ``early_skating_margin`` times a skating
-    limit ends it from ``early_skating_after`` seconds into the ramp on: the rest of the ramp
-    could still bring the mean under the limit, so this one is a bet, measured by ``qwalk bench
-    --section trial``. The ``paper`` protocol takes none of them.
+    A run is checked between pieces of at most :attr:`piece_seconds` of its ramp. A verdict that
+    the rest of the run cannot change ends it at once: a leg joint past the overdrive limit (the
+    peak only grows), and, at the end of the ramp, slip above a skating limit (the stop after the
+    ramp is not judged for slip). Slip above ``early_skating_margin`` times a skating limit ends
+    it from ``early_skating_after`` seconds into the ramp on: the rest of the ramp could still
+    bring the mean under the limit, so this one is a bet, measured with the ladder by ``qwalk
+    bench --section agreement``. The ``paper`` protocol takes none of them. (Both protocols
+    re-initialise after a fall only when another run follows: the same runs, without the last
+    re-initialisation.)
     """
 
     piece_seconds: float = 2.0
