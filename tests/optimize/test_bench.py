@@ -47,3 +47,4 @@ def test_the_agreement_rescores_a_fast_study_with_the_papers_ladder(tmp_path: Pa
     )
     assert 0.0 <= figures.within_one_increment <= 1.0
     assert figures.sim_seconds_fast < figures.sim_seconds_paper
+    assert figures.sim_seconds_fast <= figures.sim_seconds_uncut

@@ -15,10 +15,14 @@ from optuna.trial import FrozenTrial, TrialState
 
 from qwalk.errors import QwalkError
 from qwalk.evaluation import DIRECTIONS, ProtocolConfig, evaluate, scalarize
+from qwalk.evaluation.runner import NO_SHORTCUTS
 from qwalk.gait import WalkParams
 from qwalk.optimize.study import load_existing_study, trial_params
 
 __all__ = ["Agreement", "fast_against_paper"]
+
+UNCUT = ProtocolConfig(shortcuts=NO_SHORTCUTS)
+"""The fast ladder as it was before its shortcuts: every run to its end."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -36,6 +40,13 @@ class Agreement:
     """Mean simulated seconds per trial, fast (as stored) [s]."""
     sim_seconds_paper: float
     """Mean simulated seconds per trial, paper [s]."""
+    sim_seconds_uncut: float
+    """Mean simulated seconds per trial of the fast ladder without its shortcuts [s]: what the
+    shortcuts save."""
+    wall_seconds_fast: float
+    """Mean wall seconds per trial, fast (as stored) [s]."""
+    wall_seconds_uncut: float
+    """Mean wall seconds per trial of the fast ladder without its shortcuts [s]."""
 
     @property
     def best_difference(self) -> float:
@@ -51,7 +62,10 @@ class Agreement:
             "best_difference": self.best_difference,
             "sim_seconds_fast": self.sim_seconds_fast,
             "sim_seconds_paper": self.sim_seconds_paper,
+            "sim_seconds_uncut": self.sim_seconds_uncut,
             "sim_ratio": self.sim_seconds_fast / self.sim_seconds_paper,
+            "wall_seconds_fast": self.wall_seconds_fast,
+            "wall_seconds_uncut": self.wall_seconds_uncut,
         }
 
 
@@ -69,27 +83,40 @@ def fast_against_paper(
     seed = int(study.user_attrs.get("seed", 0))  # studies before the attribute used seed 0
     sets = [trial_params(trial, None) for trial in chosen]
     with multiprocessing.get_context("spawn").Pool(jobs) as pool:
-        paper = pool.starmap(_paper_speeds, [(robot, params, seed) for params in sets])
+        paper = pool.starmap(_speeds, [(robot, params, seed, "paper") for params in sets])
+        uncut = pool.starmap(_speeds, [(robot, params, seed, "uncut") for params in sets])
     fast = [_stored_speeds(trial) for trial in chosen]
     increments = ProtocolConfig().increments
     agree = [
         abs(f[name] - p[name]) <= increments[name] * (1 + 1e-9)
-        for f, (p, _) in zip(fast, paper, strict=True)
+        for f, (p, _, _) in zip(fast, paper, strict=True)
         for name in DIRECTIONS
     ]
     return Agreement(
         trials=len(chosen),
         within_one_increment=sum(agree) / len(agree),
         best_fast=max(scalarize(speeds) for speeds in fast),
-        best_paper=max(scalarize(speeds) for speeds, _ in paper),
-        sim_seconds_fast=sum(t.user_attrs.get("sim_seconds", 0.0) for t in chosen) / len(chosen),
-        sim_seconds_paper=sum(seconds for _, seconds in paper) / len(chosen),
+        best_paper=max(scalarize(speeds) for speeds, _, _ in paper),
+        sim_seconds_fast=_mean([t.user_attrs.get("sim_seconds", 0.0) for t in chosen]),
+        sim_seconds_paper=_mean([seconds for _, seconds, _ in paper]),
+        sim_seconds_uncut=_mean([seconds for _, seconds, _ in uncut]),
+        wall_seconds_fast=_mean([t.user_attrs.get("wall_seconds", 0.0) for t in chosen]),
+        wall_seconds_uncut=_mean([wall for _, _, wall in uncut]),
     )
 
 
-def _paper_speeds(robot: str, params: WalkParams, seed: int) -> tuple[dict[str, float], float]:
-    result = evaluate(robot, params, protocol="paper", seed=seed)
-    return result.max_speeds, result.sim_seconds
+def _mean(values: list[float]) -> float:
+    return sum(values) / len(values)
+
+
+def _speeds(
+    robot: str, params: WalkParams, seed: int, ladder: str
+) -> tuple[dict[str, float], float, float]:
+    """(max speeds, simulated seconds, wall seconds) under the paper's ladder or, for "uncut",
+    the fast ladder without its shortcuts."""
+    protocol, config = ("paper", None) if ladder == "paper" else ("fast", UNCUT)
+    result = evaluate(robot, params, protocol=protocol, seed=seed, config=config)
+    return result.max_speeds, result.sim_seconds, result.wall_seconds
 
 
 def _stored_speeds(trial: FrozenTrial) -> dict[str, float]:
