@@ -100,6 +100,18 @@ def test_detects_trunk_legs_soles_imu_and_arms(bipeds: dict[str, Robot], name: s
     assert float(model.body_subtreemass[1]) == pytest.approx(total)
 
 
+def test_a_fixed_link_without_inertial_adds_no_mass(tmp_path: Path) -> None:
+    # A battery box fixed to the torso: collision geometry, no <inertial> (as in Wolfgang's URDF,
+    # whose 27 fixed links once added 5.4 kg of geoms at water density).
+    battery = link_xml("battery", 0.0, (0.08, 0.12, 0.05)) + joint_xml(
+        "battery_joint", "fixed", "torso", "battery", (-0.07, 0.0, 0.1)
+    )
+    model = load_robot(write(tmp_path, biped_urdf(extra=battery))).make_model()
+    assert model.body("battery").mass[0] == 0.0
+    total = sum(LINK_MASSES.values()) * 2 - LINK_MASSES["torso"]
+    assert float(model.body_subtreemass[1]) == pytest.approx(total)
+
+
 def test_servos_come_from_the_urdf_limits(bipeds: dict[str, Robot]) -> None:
     model = bipeds["biped"].make_model()
     assert model.nu == 14

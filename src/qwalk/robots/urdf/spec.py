@@ -251,11 +251,13 @@ def build_spec(description: Description) -> mujoco.MjSpec:
 def _add_body(parent: Any, body: Body) -> Any:
     """Add ``body`` (inertia, joint, geoms) under the spec body ``parent``; return the new one."""
     new = parent.add_body(name=body.name, pos=list(body.pos), quat=list(body.quat))
+    # Explicit even when zero: a fixed link's mass is lumped into its moving body, and MuJoCo
+    # would otherwise give a body without an inertial the mass of its geoms at water density.
+    new.explicitinertial = True
+    new.mass = body.mass
     if body.mass > 0.0:
-        new.mass = body.mass
         new.ipos = list(body.ipos)
         new.fullinertia = list(body.fullinertia)
-        new.explicitinertial = True
     joint = body.joint
     if joint is not None:
         new.add_joint(
