@@ -1,4 +1,5 @@
-"""The one root of every error qwalk raises on purpose."""
+"""The one root of every error qwalk raises on purpose, and the warning of a robot it loads with
+defaults."""
 
 from __future__ import annotations
 
@@ -13,3 +14,8 @@ class ParameterError(QwalkError, ValueError):
 
 class RobotError(QwalkError):
     """A robot cannot be found, loaded or understood (missing feet, legs, sites...)."""
+
+
+class RobotWarning(UserWarning):
+    """A robot loads, but with a default for a figure its file leaves out (the CLI prints it as
+    one line)."""

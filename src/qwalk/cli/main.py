@@ -2,18 +2,21 @@
 :mod:`qwalk.cli.commands`, each a small unit that registers its own arguments and handler.
 
 Results go to stdout, logs and errors to stderr. A known error (bad input) is one line and exit
-status 2; ``--debug`` shows its traceback.
+status 2; ``--debug`` shows its traceback. A robot loaded with defaults (a ``RobotWarning``) is one
+line too, once per command.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
+import warnings
 from collections.abc import Callable, Sequence
+from typing import TextIO
 
 from qwalk.cli.commands import benchmarks, studies, walking
 from qwalk.cli.options import EXIT_BAD_INPUT, EXIT_INTERRUPTED
-from qwalk.errors import QwalkError
+from qwalk.errors import QwalkError, RobotWarning
 
 COMMANDS = (
     walking.register_robots,
@@ -52,9 +55,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     args_list = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in args_list
     try:
-        args = _build_parser().parse_args(args_list)
-        run: Callable[[argparse.Namespace], int] = args.run
-        return run(args)
+        with warnings.catch_warnings():
+            warnings.showwarning = _one_line_robot_warning(warnings.showwarning)
+            args = _build_parser().parse_args(args_list)
+            run: Callable[[argparse.Namespace], int] = args.run
+            return run(args)
     except QwalkError as error:
         if debug:
             raise
@@ -63,6 +68,26 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("qwalk: interrupted; every completed trial is kept", file=sys.stderr)
         return EXIT_INTERRUPTED
+
+
+def _one_line_robot_warning(show: Callable[..., None]) -> Callable[..., None]:
+    """A ``warnings.showwarning`` that prints a RobotWarning like an error, as one line without
+    Python's source line; every other warning goes to ``show``."""
+
+    def show_warning(
+        message: Warning | str,
+        category: type[Warning],
+        filename: str,
+        lineno: int,
+        file: TextIO | None = None,
+        line: str | None = None,
+    ) -> None:
+        if issubclass(category, RobotWarning):
+            print(f"qwalk: warning: {message}", file=sys.stderr)
+            return
+        show(message, category, filename, lineno, file, line)
+
+    return show_warning
 
 
 if __name__ == "__main__":

@@ -4,8 +4,11 @@ The URDF is parsed with `yourdfpy` and turned into a MuJoCo model with :class:`m
 
 - one body per link (link names kept), the trunk as the free-floating root; a link fixed to its
   parent is a body without joint, and its mass is lumped into the moving body it is fixed to;
-- hinge / slide joints with the URDF axes and limits; ``mimic`` joints outside the legs follow
-  their leader through an equality constraint;
+- hinge / slide joints with the URDF axes and limits; a hinge without ``lower``/``upper``
+  (``continuous``, or a CAD export's ``revolute``) gets :data:`DEFAULT_RANGE`, a joint without
+  ``effort`` or ``velocity`` (or with 0) a default too, with one :class:`~qwalk.errors.RobotWarning`
+  naming them (:mod:`.limits`); ``mimic`` joints outside the legs follow their leader through an
+  equality constraint;
 - a position servo per moving joint with the servo model of :mod:`qwalk.robots.servos` (stall
   torque = URDF ``effort``, no-load speed = URDF ``velocity``): force limit ``effort``, joint
   damping ``effort / velocity`` (the back-EMF that caps a saturated servo at the URDF velocity
@@ -38,19 +41,21 @@ the URDF (``robot.urdf.yaml`` or ``robot.qwalk.yaml`` for ``robot.urdf``) overri
     search_space: {foot_rise: [0.03, 0.08]}
 
 The pipeline is :func:`load_urdf_robot` (:mod:`.loader`); its steps are the modules ``tree``
-(parse, check), ``collisions``, ``legs`` (detect legs and feet), ``spec`` (build), and
-``overrides``.
+(parse, check), ``collisions``, ``legs`` (detect legs and feet), ``limits`` (a joint's
+``<limit>`` and its defaults), ``spec`` (build), and ``overrides``.
 """
 
 from __future__ import annotations
 
 from qwalk.robots.urdf.legs import GROUND_TOLERANCE, MIN_LEG_JOINTS
+from qwalk.robots.urdf.limits import DEFAULT_RANGE
 from qwalk.robots.urdf.loader import load_urdf_robot
 from qwalk.robots.urdf.overrides import OVERRIDE_KEYS, override_path
 from qwalk.robots.urdf.spec import ARMATURE_PER_TORQUE, SERVO_SATURATION_ERROR
 
 __all__ = [
     "ARMATURE_PER_TORQUE",
+    "DEFAULT_RANGE",
     "GROUND_TOLERANCE",
     "MIN_LEG_JOINTS",
     "OVERRIDE_KEYS",

@@ -8,7 +8,6 @@ defaults (:mod:`qwalk.robots.derive`) → apply the overrides (:mod:`~qwalk.robo
 
 from __future__ import annotations
 
-import math
 from dataclasses import replace
 from functools import partial
 from pathlib import Path
@@ -76,7 +75,7 @@ def load_urdf_robot(path: str | Path) -> Robot:
     sites, foot_size = sole_sites(nodes, feet)
     sites.append(imu_site(path, nodes, overrides, where))
 
-    joints = servo_joints(nodes, overrides, where, total_mass)
+    joints = servo_joints(path, nodes, overrides, where, total_mass)
     description = describe(urdf.robot.name or path.stem, nodes, inertias, joints, ground)
     leg_joints = {side: feet[side].joints for side in SIDES}
     seed = ik_seed(path, nodes, leg_joints, {n: joint.range for n, joint in joints.items()})
@@ -114,7 +113,7 @@ def _arm_pose(joints: dict[str, Joint], leg_joints: dict[str, tuple[str, ...]]) 
     for name in actuated:
         if name in in_legs:
             continue
-        lo, hi = joints[name].range or (-math.inf, math.inf)
+        lo, hi = joints[name].range
         arm_pose[name] = float(np.clip(0.0, lo, hi))
     return arm_pose
 

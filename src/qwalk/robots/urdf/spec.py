@@ -1,9 +1,10 @@
 """The MuJoCo spec of an imported URDF: bodies, joints, inertias, geoms and position servos.
 
 One body per link (link names kept), the trunk as the free-floating root; hinge / slide joints with
-the URDF axes and limits; ``mimic`` joints outside the legs follow their leader through an
-equality constraint; a position servo per moving joint: ``kp = effort / SERVO_SATURATION_ERROR``,
-armature ``ARMATURE_PER_TORQUE * effort``; all overridable. Its torque-speed envelope is the servo
+the URDF axes and limits (or the defaults of :mod:`~qwalk.robots.urdf.limits`); ``mimic`` joints
+outside the legs follow their leader through an equality constraint; a position servo per moving
+joint: ``kp = effort / SERVO_SATURATION_ERROR``, armature ``ARMATURE_PER_TORQUE * effort``; all
+overridable. Its torque-speed envelope is the servo
 model of :mod:`qwalk.robots.servos` (:func:`servo_model`: stall torque = ``effort``, no-load speed =
 ``velocity``), applied by the generic build step: force limit ``effort``, joint damping ``effort /
 velocity`` (the back-EMF that caps a saturated servo at the URDF velocity limit), rated speed
@@ -22,14 +23,20 @@ import numpy as np
 
 from qwalk.errors import RobotError
 from qwalk.robots.servos import ServoModel, ServoSpec
+from qwalk.robots.urdf.limits import (
+    DEFAULT_EFFORT_PER_WEIGHT,
+    DEFAULT_RANGE,
+    DEFAULT_VELOCITY,
+    Limits,
+    joint_limits,
+    warn_defaults,
+)
 from qwalk.robots.urdf.overrides import per_joint
 from qwalk.robots.urdf.shapes import Geom, rotation_quat, vec
 from qwalk.robots.urdf.tree import Node
 
 __all__ = [
     "ARMATURE_PER_TORQUE",
-    "DEFAULT_EFFORT_PER_WEIGHT",
-    "DEFAULT_VELOCITY",
     "MIN_INERTIA",
     "SERVO_SATURATION_ERROR",
     "URDF_SUPPLY_VOLTAGE",
@@ -47,10 +54,6 @@ SERVO_SATURATION_ERROR = 0.22
 (Wolfgang's MX-106: 10 N m / 45 N m/rad.)"""
 ARMATURE_PER_TORQUE = 0.0025
 """[kg m² / (N m)] Reflected rotor inertia per newton metre of effort (MX-106: 0.025 kg m²)."""
-DEFAULT_EFFORT_PER_WEIGHT = 0.1
-"""[m] Effort of a joint without a URDF effort limit: the robot's weight times this lever."""
-DEFAULT_VELOCITY = 6.0
-"""[rad/s] Speed of a joint without a URDF velocity limit."""
 URDF_SUPPLY_VOLTAGE = 12.0
 """[V] Nominal: a URDF states no voltage, so its limits are taken as at the supply (unscaled)."""
 MIN_INERTIA = 1e-8
@@ -65,7 +68,8 @@ class Joint:
     name: str
     slide: bool
     axis: tuple[float, float, float]
-    range: tuple[float, float] | None
+    range: tuple[float, float]
+    """[rad or m] The URDF's lower and upper, else :data:`.limits.DEFAULT_RANGE`."""
     effort: float
     velocity: float
     damping: float
@@ -102,30 +106,18 @@ class Description:
 
 
 def _joint(
-    node: Node, overrides: dict[str, Any], where: Path | None, default_effort: float
+    node: Node, limits: Limits, overrides: dict[str, Any], where: Path | None, default_effort: float
 ) -> Joint:
     joint = node.joint
-    limit = joint.limit
     effort = per_joint(
-        overrides.get("effort"),
-        joint.name,
-        float(limit.effort) if limit is not None and limit.effort else default_effort,
-        where,
-        "effort",
+        overrides.get("effort"), joint.name, limits.effort or default_effort, where, "effort"
     )
     velocity = per_joint(
         overrides.get("velocity"),
         joint.name,
-        float(limit.velocity) if limit is not None and limit.velocity else DEFAULT_VELOCITY,
+        limits.velocity or DEFAULT_VELOCITY,
         where,
         "velocity",
-    )
-    limited = (
-        joint.type != "continuous"
-        and limit is not None
-        and limit.lower is not None
-        and limit.upper is not None
-        and float(limit.lower) < float(limit.upper)
     )
     dynamics = joint.dynamics
     urdf_damping = float(dynamics.damping or 0.0) if dynamics is not None else 0.0
@@ -136,7 +128,7 @@ def _joint(
         name=joint.name,
         slide=joint.type == "prismatic",
         axis=vec(axis / np.linalg.norm(axis)),
-        range=(float(limit.lower), float(limit.upper)) if limited else None,
+        range=limits.range or DEFAULT_RANGE,
         effort=effort,
         velocity=velocity,
         damping=urdf_damping,
@@ -158,14 +150,22 @@ def _joint(
 
 
 def servo_joints(
-    nodes: list[Node], overrides: dict[str, Any], where: Path | None, total_mass: float
+    path: Path, nodes: list[Node], overrides: dict[str, Any], where: Path | None, total_mass: float
 ) -> dict[str, Joint]:
     """Joint name -> the joint and its servo, for every moving link of ``nodes``.
 
-    ``total_mass`` [kg] sets the effort of a joint without a URDF effort limit.
+    ``total_mass`` [kg] sets the effort of a joint without a URDF effort limit. A joint without a
+    range, effort or velocity takes the defaults of :mod:`~qwalk.robots.urdf.limits`, with one
+    RobotWarning naming them.
     """
     default_effort = DEFAULT_EFFORT_PER_WEIGHT * total_mass * 9.81
-    return {n.joint.name: _joint(n, overrides, where, default_effort) for n in nodes if n.joint}
+    moving = [n for n in nodes if n.joint is not None]
+    limits = {n.joint.name: joint_limits(path, n.joint) for n in moving}
+    warn_defaults(path, limits, overrides, default_effort)
+    return {
+        n.joint.name: _joint(n, limits[n.joint.name], overrides, where, default_effort)
+        for n in moving
+    }
 
 
 def servo_model(name: str, joints: dict[str, Joint]) -> ServoModel:
@@ -264,12 +264,8 @@ def _add_body(parent: Any, body: Body) -> Any:
             name=joint.name,
             type=mujoco.mjtJoint.mjJNT_SLIDE if joint.slide else mujoco.mjtJoint.mjJNT_HINGE,
             axis=list(joint.axis),
-            range=list(joint.range or (0.0, 0.0)),
-            limited=(
-                mujoco.mjtLimited.mjLIMITED_TRUE
-                if joint.range
-                else mujoco.mjtLimited.mjLIMITED_FALSE
-            ),
+            range=list(joint.range),
+            limited=mujoco.mjtLimited.mjLIMITED_TRUE,
             damping=joint.damping,
             frictionloss=joint.frictionloss,
             armature=joint.armature,
@@ -304,6 +300,5 @@ def _add_servo(spec: mujoco.MjSpec, joint: Joint) -> None:
         name=joint.name, target=joint.name, trntype=mujoco.mjtTrn.mjTRN_JOINT
     )
     actuator.set_to_position(kp=joint.kp)
-    if joint.range:
-        actuator.ctrlrange = list(joint.range)
-        actuator.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+    actuator.ctrlrange = list(joint.range)
+    actuator.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
