@@ -7,18 +7,9 @@ from pathlib import Path
 
 import pytest
 
+from _cli import one_line_error
 from qwalk.cli.main import main
 from qwalk.robots import list_robots
-
-
-def _one_line_error(capsys: pytest.CaptureFixture[str], argv: list[str]) -> str:
-    assert main(argv) == 2
-    captured = capsys.readouterr()
-    lines = captured.err.strip().splitlines()
-    assert len(lines) == 1, captured.err
-    assert "Traceback" not in captured.err
-    assert lines[0].startswith("qwalk: error: ")
-    return lines[0]
 
 
 @pytest.fixture
@@ -36,12 +27,12 @@ def out_of_range(tmp_path: Path) -> Path:
 
 
 def test_unknown_robot(capsys: pytest.CaptureFixture[str]) -> None:
-    line = _one_line_error(capsys, ["optimize", "--robot", "robbie", "--trials", "1"])
+    line = one_line_error(capsys, ["optimize", "--robot", "robbie", "--trials", "1"])
     assert "unknown robot 'robbie'" in line and "wolfgang" in line
 
 
 def test_unknown_sampler(capsys: pytest.CaptureFixture[str]) -> None:
-    line = _one_line_error(capsys, ["optimize", "--sampler", "gridzilla"])
+    line = one_line_error(capsys, ["optimize", "--sampler", "gridzilla"])
     assert line == (
         "qwalk: error: unknown sampler 'gridzilla'; choose one of "
         "motpe, mmotpe, nsga2, random, recipe, tpe, mtpe, cmaes"
@@ -50,39 +41,39 @@ def test_unknown_sampler(capsys: pytest.CaptureFixture[str]) -> None:
 
 @pytest.mark.parametrize("url", ["sqlite:/relative.db", "mongodb://host/db", "no-scheme"])
 def test_malformed_storage_url(capsys: pytest.CaptureFixture[str], url: str) -> None:
-    line = _one_line_error(capsys, ["optimize", "--trials", "1", "--storage", url])
+    line = one_line_error(capsys, ["optimize", "--trials", "1", "--storage", url])
     assert "storage URL" in line and url in line
 
 
 def test_missing_parameter_file(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     missing = tmp_path / "nope.yaml"
-    line = _one_line_error(capsys, ["evaluate", "--params", str(missing)])
+    line = one_line_error(capsys, ["evaluate", "--params", str(missing)])
     assert str(missing) in line and "not found" in line
 
 
 def test_bad_yaml(capsys: pytest.CaptureFixture[str], bad_yaml: Path) -> None:
-    line = _one_line_error(capsys, ["evaluate", "--params", str(bad_yaml)])
+    line = one_line_error(capsys, ["evaluate", "--params", str(bad_yaml)])
     assert str(bad_yaml) in line and "YAML" in line
 
 
 def test_out_of_range_parameter(capsys: pytest.CaptureFixture[str], out_of_range: Path) -> None:
-    line = _one_line_error(capsys, ["evaluate", "--params", str(out_of_range)])
+    line = one_line_error(capsys, ["evaluate", "--params", str(out_of_range)])
     assert "'freq'" in line and "bounds" in line
 
 
 def test_zero_trials(capsys: pytest.CaptureFixture[str]) -> None:
-    line = _one_line_error(capsys, ["optimize", "--trials", "0"])
+    line = one_line_error(capsys, ["optimize", "--trials", "0"])
     assert line == "qwalk: error: --trials must be at least 1, got 0"
 
 
 def test_usage_error_is_one_line_too(capsys: pytest.CaptureFixture[str]) -> None:
-    line = _one_line_error(capsys, ["optimize", "--trials", "many"])
+    line = one_line_error(capsys, ["optimize", "--trials", "many"])
     assert "invalid int value" in line
 
 
 def test_export_of_a_missing_study(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     url = f"journal:///{tmp_path}/empty.log"
-    line = _one_line_error(capsys, ["export", "--study", "ghost", "--storage", url])
+    line = one_line_error(capsys, ["export", "--study", "ghost", "--storage", url])
     assert "no study 'ghost'" in line
 
 
@@ -137,7 +128,7 @@ def test_plot_writes_a_png(capsys: pytest.CaptureFixture[str], tmp_path: Path) -
 
 
 def test_bad_stabilizer_setting(capsys: pytest.CaptureFixture[str]) -> None:
-    line = _one_line_error(capsys, ["walk", "--seconds", "1", "--stabilizer-set", "bogus=1"])
+    line = one_line_error(capsys, ["walk", "--seconds", "1", "--stabilizer-set", "bogus=1"])
     assert "unknown stabilizer config key 'bogus'" in line
 
 

@@ -29,7 +29,7 @@ from _urdf import (
     write,
 )
 from qwalk.cli.main import main
-from qwalk.errors import RobotError
+from qwalk.errors import RobotError, RobotWarning
 from qwalk.robots import (
     ARMATURE_PER_TORQUE,
     COMMON_SEARCH_SPACE,
@@ -61,7 +61,9 @@ def bipeds(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Robot]:
         ),
         "offset_biped.urdf",
     )
-    return {"biped": load_robot(plain), "offset_biped": load_robot(offset)}
+    with pytest.warns(RobotWarning, match=r"\('package://missing/thigh.stl'\); capsules"):
+        offset_biped = load_robot(offset)
+    return {"biped": load_robot(plain), "offset_biped": offset_biped}
 
 
 # --- import -----------------------------------------------------------------------------------

@@ -10,7 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from _urdf import EFFORT, assert_stands_and_walks, biped_urdf, write
+from _cli import one_line_error
+from _urdf import EFFORT, assert_stands_and_walks, biped_urdf, joint_xml, write
 from qwalk.cli.main import main
 from qwalk.envs import QuinticWalkEnv
 from qwalk.errors import RobotError, RobotWarning
@@ -135,4 +136,83 @@ def test_the_command_line_prints_the_defaults_as_one_line(
     assert err == [
         f"qwalk: warning: {urdf}: joint defaults: 14 joints ('r_shoulder', 'r_hip_yaw', "
         "'l_shoulder', 'l_hip_yaw', ...) without lower/upper get ±π rad"
+    ]
+
+
+# --- bad files through the command line -------------------------------------------------------
+
+
+def _fixed(text: str, joints: tuple[str, ...]) -> str:
+    """``text`` with the named joints of both legs made fixed."""
+    for name in joints:
+        text = re.sub(rf'(<joint name="[lr]_{name}" type=")revolute', r"\1fixed", text)
+    return text
+
+
+BIPED = biped_urdf()
+BAD_FILES = {
+    "not XML": ("hello", "not a readable URDF: Start tag expected"),
+    "root fixed to the world": (biped_urdf(world="fixed"), "no floating root"),
+    "one leg": (biped_urdf(legs=("l",)), "no two legs: 1 leaf link(s)"),
+    "legs of 3 joints": (
+        _fixed(BIPED, ("hip_yaw", "hip_roll", "ankle_roll")),
+        "legs of fewer joints: 'l_foot' (3 joints), 'r_foot' (3 joints)",
+    ),
+    "a closed chain": (
+        biped_urdf(extra=joint_xml("l_rod", "revolute", "l_thigh", "l_ankle", (0, 0, -0.24))),
+        "parallel loop: link 'l_ankle' is the child of 2 joints",
+    ),
+    "zero-mass moving links": (
+        biped_urdf(massless=("thigh",)),
+        "zero masses: links ['l_thigh', 'r_thigh'] have no mass",
+    ),
+    "NaN in an inertia": (
+        re.sub(r'(<mass value="0.3"/><inertia ixx=")[^"]*', r"\1nan", BIPED, count=1),
+        "link 'l_thigh' <inertia> holds a non-finite number (nan or inf)",
+    ),
+    "NaN mass": (
+        BIPED.replace('<mass value="0.3"/>', '<mass value="nan"/>', 1),
+        "link 'l_thigh' has the mass nan; it must be >= 0",
+    ),
+    "duplicate joint names": (
+        BIPED.replace('<joint name="r_knee"', '<joint name="l_knee"'),
+        "duplicate joint names ['l_knee']: each must be unique",
+    ),
+    "duplicate link names": (
+        BIPED.replace('<link name="r_shank">', '<link name="l_shank">'),
+        "duplicate link names ['l_shank']: each must be unique",
+    ),
+    "a limit with lower > upper": (
+        BIPED.replace('lower="0.0" upper="2.5"', 'lower="2.5" upper="0.0"', 1),
+        "joint 'l_knee' has a limit with lower 2.5 > upper 0",
+    ),
+    "a zero joint axis": (
+        BIPED.replace('<axis xyz="0 1 0"/>', '<axis xyz="0 0 0"/>', 1),
+        "joint 'l_hip_pitch' has the axis 0 0 0",
+    ),
+}
+"""Kind of bad robot file -> (its URDF, what the error line says after the path)."""
+
+
+@pytest.mark.parametrize("kind", list(BAD_FILES))
+def test_a_bad_robot_file_is_one_line_and_exit_2(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], kind: str
+) -> None:
+    text, problem = BAD_FILES[kind]
+    urdf = write(tmp_path, text)
+    line = one_line_error(capsys, ["walk", "--robot", str(urdf), "--seconds", "0.1"])
+    assert line.startswith(f"qwalk: error: {urdf}: ")
+    assert problem in line
+
+
+def test_a_missing_mesh_file_is_one_warning_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # Not an error: published URDFs name package:// meshes that are seldom installed beside them;
+    # capsules stand in (a foot gets its box sole all the same).
+    urdf = write(tmp_path, biped_urdf(foot_mesh="meshes/foot.stl"))
+    assert main(["walk", "--robot", str(urdf), "--seconds", "0.1", "--json"]) == 0
+    assert capsys.readouterr().err.strip().splitlines() == [
+        f"qwalk: warning: {urdf}: 1 collision mesh file(s) not found ('meshes/foot.stl'); "
+        "capsules from each such link to its child joints stand in"
     ]

@@ -1,9 +1,11 @@
 """Collision geometry of the links: URDF boxes, cylinders and spheres as they are; a mesh becomes
 the box of the mesh's bounds if the file exists, else capsules from the link origin to its child
-joints."""
+joints (one RobotWarning per import names the meshes not found)."""
 
 from __future__ import annotations
 
+import logging
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -11,16 +13,19 @@ import numpy as np
 import trimesh
 import yourdfpy
 
+from qwalk.errors import RobotWarning
 from qwalk.geometry import rotation_z_to
 from qwalk.robots.urdf.shapes import GEOM, Geom, box_corners, rotation_quat, vec
 from qwalk.robots.urdf.tree import Node
 
-__all__ = ["CAPSULE_RADIUS_RATIO", "MIN_CAPSULE_RADIUS", "collision_geoms"]
+__all__ = ["CAPSULE_RADIUS_RATIO", "MIN_CAPSULE_RADIUS", "collision_geoms", "warn_missing_meshes"]
 
 CAPSULE_RADIUS_RATIO = 0.1
 """Radius of a capsule that stands in for a missing mesh, per length of the capsule."""
 MIN_CAPSULE_RADIUS = 0.005
 """[m] Smallest radius of such a capsule."""
+_SHOWN_MESHES = 3
+"""Mesh file names the warning lists before it only counts the rest."""
 
 
 def collision_geoms(path: Path, nodes: list[Node], index: int) -> list[Geom]:
@@ -48,10 +53,43 @@ def collision_geoms(path: Path, nodes: list[Node], index: int) -> list[Geom]:
     return geoms
 
 
+def warn_missing_meshes(path: Path, nodes: list[Node]) -> None:
+    """One RobotWarning naming the collision meshes of ``nodes`` whose files are not found."""
+    missing = sorted(
+        {
+            collision.geometry.mesh.filename
+            for node in nodes
+            for collision in node.link.collisions
+            if collision.geometry.mesh is not None
+            and _mesh_file(path, collision.geometry.mesh) is None
+        }
+    )
+    if missing:
+        shown = ", ".join(repr(m) for m in missing[:_SHOWN_MESHES])
+        more = ", ..." if len(missing) > _SHOWN_MESHES else ""
+        warnings.warn(
+            f"{path}: {len(missing)} collision mesh file(s) not found ({shown}{more}); capsules "
+            "from each such link to its child joints stand in",
+            RobotWarning,
+            stacklevel=2,
+        )
+
+
+def _mesh_file(path: Path, mesh: Any) -> Path | None:
+    """The file of a URDF mesh (relative to the URDF, or a package:// path below its folders)."""
+    log = logging.getLogger("yourdfpy.urdf")
+    disabled, log.disabled = log.disabled, True  # warn_missing_meshes reports it, in one line
+    try:
+        filename = Path(yourdfpy.filename_handler_magic(mesh.filename, dir=str(path.parent)))
+    finally:
+        log.disabled = disabled
+    return filename if filename.is_file() else None
+
+
 def _mesh_box(path: Path, mesh: Any, origin: np.ndarray, name: str) -> Geom | None:
     """The box of a mesh's bounds in the link frame, or None if the file cannot be found."""
-    filename = Path(yourdfpy.filename_handler_magic(mesh.filename, dir=str(path.parent)))
-    if not filename.is_file():
+    filename = _mesh_file(path, mesh)
+    if filename is None:
         return None
     try:
         loaded = trimesh.load(str(filename), force="mesh")

@@ -157,15 +157,21 @@ def _lowest_feet(path: Path, nodes: list[Node], hint: str) -> dict[str, Foot]:
     lowest = {i: lowest_z(nodes, nodes[i].head) for i in leaves}
     ground = min(lowest.values())
     candidates: dict[int, int] = {}
+    short = []
     for i in sorted(leaves, key=lambda i: (lowest[i], nodes[i].link.name)):
-        if lowest[i] <= ground + GROUND_TOLERANCE and len(chain(nodes, i)) >= MIN_LEG_JOINTS:
+        if lowest[i] > ground + GROUND_TOLERANCE:
+            continue
+        if len(chain(nodes, i)) >= MIN_LEG_JOINTS:
             candidates.setdefault(nodes[i].head, i)
+        else:
+            short.append(f"{nodes[i].link.name!r} ({len(chain(nodes, i))} joints)")
     if len(candidates) != 2:
         found = ", ".join(repr(nodes[i].link.name) for i in candidates.values()) or "none"
+        too_short = f"; legs of fewer joints: {', '.join(short)}" if short else ""
         raise RobotError(
             f"{path}: no two legs: {len(candidates)} leaf link(s) touch the ground at q = 0 "
-            f"at the end of >= {MIN_LEG_JOINTS} joints from the trunk ({found}); name the "
-            f"feet in {hint} (soles: {{left: LINK, right: LINK}})"
+            f"at the end of >= {MIN_LEG_JOINTS} joints from the trunk ({found}){too_short}; "
+            f"name the feet in {hint} (soles: {{left: LINK, right: LINK}})"
         )
     found_feet = [
         Foot(head=h, leaf=nodes[i].link.name, joints=chain(nodes, i), lowest=lowest[i])

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import yourdfpy
 
 from qwalk.errors import RobotError
 from qwalk.gait import WalkParams
@@ -21,7 +22,8 @@ from qwalk.geometry import SIDES
 from qwalk.robots.build import ModelSource, pressure_sensor_names
 from qwalk.robots.derive import derive_default_params, derive_search_space
 from qwalk.robots.robot import ROBOT_SEARCH_KEYS, Robot, finalize_robot, merge_search_space
-from qwalk.robots.urdf.collisions import collision_geoms
+from qwalk.robots.urdf.checks import check_figures, check_names
+from qwalk.robots.urdf.collisions import collision_geoms, warn_missing_meshes
 from qwalk.robots.urdf.legs import (
     IMU_SITE,
     SOLE_SITES,
@@ -53,14 +55,15 @@ def load_urdf_robot(path: str | Path) -> Robot:
             (:func:`~qwalk.robots.urdf.overrides.override_path`) is read.
 
     Raises:
-        RobotError: with one line naming what is missing: the file, a floating root, two legs,
-            a tree (a parallel loop), masses; or a bad override YAML.
+        RobotError: with one line naming what is missing or wrong: the file, unique names,
+            finite figures, a floating root, two legs, a tree (a parallel loop), masses, joint
+            limits; or a bad override YAML.
     """
     path = Path(path).expanduser()
     if not path.is_file():
         raise RobotError(f"{path}: no such URDF file")
     overrides, where = read_overrides(path)
-    urdf = parse(path)
+    urdf = _checked(path)
     root, skip = tree_root(path, urdf)
     trunk = str(overrides.get("trunk", root))
     nodes = body_tree(path, urdf, trunk, skip)
@@ -68,6 +71,7 @@ def load_urdf_robot(path: str | Path) -> Robot:
     total_mass = sum(m for m, _, _ in inertias.values())
     for index in range(len(nodes)):
         nodes[index].geoms = collision_geoms(path, nodes, index)
+    warn_missing_meshes(path, nodes)
 
     feet = find_feet(path, nodes, overrides, where)
     check_serial_legs(path, nodes, feet)
@@ -103,6 +107,14 @@ def load_urdf_robot(path: str | Path) -> Robot:
         model_source=replace(source, add_sites=tuple(sites), servos=servo_model(name, joints)),
     )
     return _derived(finalize_robot(robot), overrides, path, where)
+
+
+def _checked(path: Path) -> yourdfpy.URDF:
+    """The parsed URDF, its names unique and its figures finite."""
+    urdf = parse(path)
+    check_names(path, urdf)
+    check_figures(path, urdf)
+    return urdf
 
 
 def _arm_pose(joints: dict[str, Joint], leg_joints: dict[str, tuple[str, ...]]) -> dict[str, float]:
