@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import pytest
 
 from _cli import one_line_error
 from qwalk.cli.main import main
-from qwalk.robots import list_robots
+from qwalk.robots import list_robots, load_robot
 
 
 @pytest.fixture
@@ -84,6 +85,33 @@ def test_robots_lists_every_built_in_robot(capsys: pytest.CaptureFixture[str]) -
     wolfgang = next(row for row in rows if row["name"] == "wolfgang")
     assert wolfgang["dof"] == 20
     assert wolfgang["mass"] == pytest.approx(6.12, rel=0.03)
+
+
+@pytest.mark.parametrize("wide", [False, True])
+def test_robots_fits_80_columns(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch, wide: bool
+) -> None:
+    monkeypatch.setenv("COLUMNS", "80")
+    assert main(["robots", "--wide"] if wide else ["robots"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert max(len(line) for line in lines) <= 80
+    header = next(line for line in lines if "servos" in line and "status" in line)
+    for name in list_robots():
+        height = f"{load_robot(name).height:.2f}"
+        # The name, height and servos stand whole on the robot's first line.
+        line = next(line for line in lines if line.startswith(f"│ {name} "))
+        cells = [cell.strip() for cell in line.split("│")[1:-1]]
+        assert cells[:2] == [name, height] and cells[3] == "ok", line
+        assert re.fullmatch(r"\d+ (\S+|of \d+ types)", cells[2]), line
+    assert ("team" in header and "source" in header) is wide
+
+
+def test_robots_json_has_the_long_texts(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["robots", "--json"]) == 0
+    wolfgang = next(r for r in json.loads(capsys.readouterr().out) if r["name"] == "wolfgang")
+    assert wolfgang["status"] == "ok" and wolfgang["team"] == "Hamburg Bit-Bots"
+    assert wolfgang["servo_types"] == ["MX-106", "XH540-W270", "MX-64"]
+    assert wolfgang["source"].startswith("Figures (masses")
 
 
 def test_walk_reports_distance_and_speed(capsys: pytest.CaptureFixture[str]) -> None:

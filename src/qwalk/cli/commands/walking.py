@@ -11,6 +11,9 @@ import qwalk.cli.options as options
 
 def register_robots(commands: options.Commands) -> None:
     robots = commands.add_parser("robots", help="list the built-in robots")
+    robots.add_argument(
+        "--wide", action="store_true", help="add the team and source columns (long texts)"
+    )
     options.add_json(robots)
     robots.set_defaults(run=_run_robots)
 
@@ -22,7 +25,11 @@ def _run_robots(args: argparse.Namespace) -> int:
         return 0
     from rich.console import Console
 
-    Console().print(_robot_table(rows))
+    console = Console()
+    console.print(robot_table(rows, wide=args.wide))
+    for row in rows:
+        if "error" in row:
+            console.print(f"[red]{row['name']}: {row['error']}[/red]")
     return 0
 
 
@@ -36,43 +43,50 @@ def _robot_rows() -> list[dict]:
         try:
             robot = load_robot(name)
         except RobotError as error:
-            rows.append({"name": name, "error": str(error)})
+            rows.append({"name": name, "status": "error", "error": str(error)})
             continue
         model = robot.make_model()
         rows.append(
             {
                 "name": name,
+                "status": "ok",
                 "team": robot.team,
                 "height": robot.height,
                 "mass": float(model.body_subtreemass[1]),
                 "dof": int(model.nu),
+                "servo_types": list(robot.servos.types) if robot.servos else [],
                 "source": robot.source,
             }
         )
     return rows
 
 
-def _robot_table(rows: list[dict]):  # type: ignore[no-untyped-def]
+def _servos(row: dict) -> str:
+    """``18 MX-28`` for one servo type, ``20 of 3 types`` for several (--json lists them)."""
+    types = row["servo_types"]
+    if len(types) == 1:
+        return f"{row['dof']} {types[0]}"
+    return f"{row['dof']} of {len(types)} types" if types else str(row["dof"])
+
+
+def robot_table(rows: list[dict], wide: bool = False):  # type: ignore[no-untyped-def]
+    """The table of ``qwalk robots``: name, height, servos, status and mass, never cut (they fit
+    80 columns); with ``wide`` the team and source too, which wrap."""
     from rich.table import Table
 
-    table = Table(title="qwalk robots")
-    for column in ("name", "team", "height/m", "mass/kg", "DoF"):
-        table.add_column(column, no_wrap=True)
-    table.add_column(
-        "source (--json for all of it)", no_wrap=True, overflow="ellipsis", max_width=60
-    )
+    table = Table(title="qwalk robots", show_lines=wide)
+    for column in ("name", "height/m", "servos", "status", "mass/kg"):
+        table.add_column(column, no_wrap=True, min_width=len(column))
+    if wide:
+        table.add_column("team", ratio=1)
+        table.add_column("source", ratio=2)
     for row in rows:
         if "error" in row:
-            table.add_row(row["name"], f"[red]{row['error']}[/red]", "", "", "", "")
-        else:
-            table.add_row(
-                row["name"],
-                row["team"],
-                f"{row['height']:.2f}",
-                f"{row['mass']:.2f}",
-                str(row["dof"]),
-                row["source"],
-            )
+            cells = [row["name"], "", "", "[red]error[/red]", ""]
+            table.add_row(*cells, *(["", ""] if wide else []))
+            continue
+        cells = [row["name"], f"{row['height']:.2f}", _servos(row), "ok", f"{row['mass']:.2f}"]
+        table.add_row(*cells, *([row["team"], row["source"]] if wide else []))
     return table
 
 
