@@ -8,13 +8,13 @@ defaults (:mod:`qwalk.robots.derive`) → apply the overrides (:mod:`~qwalk.robo
 
 from __future__ import annotations
 
-import math
 from dataclasses import replace
 from functools import partial
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+import yourdfpy
 
 from qwalk.errors import RobotError
 from qwalk.gait import WalkParams
@@ -22,7 +22,8 @@ from qwalk.geometry import SIDES
 from qwalk.robots.build import ModelSource, pressure_sensor_names
 from qwalk.robots.derive import derive_default_params, derive_search_space
 from qwalk.robots.robot import ROBOT_SEARCH_KEYS, Robot, finalize_robot, merge_search_space
-from qwalk.robots.urdf.collisions import collision_geoms
+from qwalk.robots.urdf.checks import check_figures, check_names
+from qwalk.robots.urdf.collisions import collision_geoms, warn_missing_meshes
 from qwalk.robots.urdf.legs import (
     IMU_SITE,
     SOLE_SITES,
@@ -54,14 +55,15 @@ def load_urdf_robot(path: str | Path) -> Robot:
             (:func:`~qwalk.robots.urdf.overrides.override_path`) is read.
 
     Raises:
-        RobotError: with one line naming what is missing: the file, a floating root, two legs,
-            a tree (a parallel loop), masses; or a bad override YAML.
+        RobotError: with one line naming what is missing or wrong: the file, unique names,
+            finite figures, a floating root, two legs, a tree (a parallel loop), masses, joint
+            limits; or a bad override YAML.
     """
     path = Path(path).expanduser()
     if not path.is_file():
         raise RobotError(f"{path}: no such URDF file")
     overrides, where = read_overrides(path)
-    urdf = parse(path)
+    urdf = _checked(path)
     root, skip = tree_root(path, urdf)
     trunk = str(overrides.get("trunk", root))
     nodes = body_tree(path, urdf, trunk, skip)
@@ -69,6 +71,7 @@ def load_urdf_robot(path: str | Path) -> Robot:
     total_mass = sum(m for m, _, _ in inertias.values())
     for index in range(len(nodes)):
         nodes[index].geoms = collision_geoms(path, nodes, index)
+    warn_missing_meshes(path, nodes)
 
     feet = find_feet(path, nodes, overrides, where)
     check_serial_legs(path, nodes, feet)
@@ -76,7 +79,7 @@ def load_urdf_robot(path: str | Path) -> Robot:
     sites, foot_size = sole_sites(nodes, feet)
     sites.append(imu_site(path, nodes, overrides, where))
 
-    joints = servo_joints(nodes, overrides, where, total_mass)
+    joints = servo_joints(path, nodes, overrides, where, total_mass)
     description = describe(urdf.robot.name or path.stem, nodes, inertias, joints, ground)
     leg_joints = {side: feet[side].joints for side in SIDES}
     seed = ik_seed(path, nodes, leg_joints, {n: joint.range for n, joint in joints.items()})
@@ -106,6 +109,14 @@ def load_urdf_robot(path: str | Path) -> Robot:
     return _derived(finalize_robot(robot), overrides, path, where)
 
 
+def _checked(path: Path) -> yourdfpy.URDF:
+    """The parsed URDF, its names unique and its figures finite."""
+    urdf = parse(path)
+    check_names(path, urdf)
+    check_figures(path, urdf)
+    return urdf
+
+
 def _arm_pose(joints: dict[str, Joint], leg_joints: dict[str, tuple[str, ...]]) -> dict[str, float]:
     """Every actuated non-leg joint at 0 [rad], clipped to its range."""
     in_legs = {j for side in SIDES for j in leg_joints[side]}
@@ -114,7 +125,7 @@ def _arm_pose(joints: dict[str, Joint], leg_joints: dict[str, tuple[str, ...]]) 
     for name in actuated:
         if name in in_legs:
             continue
-        lo, hi = joints[name].range or (-math.inf, math.inf)
+        lo, hi = joints[name].range
         arm_pose[name] = float(np.clip(0.0, lo, hi))
     return arm_pose
 
