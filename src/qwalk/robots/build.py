@@ -42,8 +42,10 @@ __all__ = [
     "SensorLayout",
     "SiteSpec",
     "build_spec",
+    "colliding",
     "compile_spec",
     "pressure_sensor_names",
+    "strip_visual_meshes",
 ]
 
 PRESSURE_CORNERS: tuple[str, ...] = ("lf", "lb", "rf", "rb")
@@ -152,7 +154,7 @@ def build_spec(source: ModelSource, layout: SensorLayout) -> mujoco.MjSpec:
     """The spec of ``source`` after the steps of the module docstring (no floor)."""
     spec = _read_spec(source)
     if source.strip_visual_meshes:
-        _strip_visual_meshes(spec)
+        strip_visual_meshes(spec)
     _add_sites(spec, source)
     _set_joint_limits(spec, source)
     if source.servos is not None:
@@ -193,7 +195,7 @@ def _add_sites(spec: mujoco.MjSpec, source: ModelSource) -> None:
             )
 
 
-def _strip_visual_meshes(spec: mujoco.MjSpec) -> None:
+def strip_visual_meshes(spec: mujoco.MjSpec) -> None:
     """Delete visual-only mesh geoms and unused meshes; show the collision geoms instead."""
     for geom in list(spec.geoms):
         if geom.contype == 0 and geom.conaffinity == 0 and geom.type == mujoco.mjtGeom.mjGEOM_MESH:

@@ -31,6 +31,9 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -39,9 +42,15 @@ from qwalk.errors import RobotError
 from qwalk.gait import WalkParams
 from qwalk.geometry import SIDES
 from qwalk.kinematics import LegIK, standing_leg_angles
-from qwalk.robots.robot import Robot
+from qwalk.robots.overrides import override_default_params, override_search_space
+from qwalk.robots.robot import ROBOT_SEARCH_KEYS, Robot, merge_search_space
 
-__all__ = ["derive_default_params", "derive_search_space", "stance_height_limit"]
+__all__ = [
+    "derive_default_params",
+    "derive_robot",
+    "derive_search_space",
+    "stance_height_limit",
+]
 
 REACH_POSITION_TOLERANCE = 1e-3
 """[m] A sole closer than this to its target is reached."""
@@ -253,3 +262,21 @@ def derive_default_params(robot: Robot) -> tuple[WalkParams, dict[str, float], f
     names = robot.leg_joints["left"] + robot.leg_joints["right"]
     seed = {name: float(angle) for name, angle in zip(names, q, strict=True)}
     return params, seed, params.trunk_height
+
+
+def derive_robot(robot: Robot, overrides: dict[str, Any], path: Path, where: Path | None) -> Robot:
+    """An imported ``robot`` with its stance, defaults and search ranges from the kinematics; the
+    overrides (read from ``where``) have the last word. The last step of the URDF and MJCF
+    imports.
+
+    Raises:
+        RobotError: no stance is reachable, or the overrides are bad.
+    """
+    params, seed, standing = derive_default_params(robot)
+    params = override_default_params(params, overrides, where)
+    robot = replace(robot, default_params=params, ik_seed=seed, standing_trunk_height=standing)
+    own = override_search_space(derive_search_space(robot), overrides, where)
+    missing = [k for k in ROBOT_SEARCH_KEYS if k not in own]
+    if missing:
+        raise RobotError(f"{path}: no search range for {missing}")
+    return replace(robot, search_space=merge_search_space(own, where or path))

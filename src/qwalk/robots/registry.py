@@ -2,7 +2,8 @@
 
 The built-in robots are the folders of :func:`models_dir` with a ``robot.yaml`` (metadata: legs,
 sites, stance, parameters) beside an MJCF file, or a reference to an MJCF file shipped by another
-Python package. A URDF path goes to the URDF import (:mod:`qwalk.robots.urdf`).
+Python package. A URDF path goes to the URDF import (:mod:`qwalk.robots.urdf`), an MJCF path
+without a ``robot.yaml`` beside it to the MJCF import (:mod:`qwalk.robots.mjcf`).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from qwalk.errors import RobotError
 from qwalk.gait import WalkParams
 from qwalk.geometry import SIDES
 from qwalk.robots.build import ModelSource, SiteSpec, pressure_sensor_names
+from qwalk.robots.mjcf import load_mjcf_robot
 from qwalk.robots.robot import ROBOT_SEARCH_KEYS, Robot, finalize_robot, merge_search_space
 from qwalk.robots.servos import parse_control_delay, parse_servos
 from qwalk.robots.urdf import load_urdf_robot
@@ -68,41 +70,49 @@ def list_robots() -> list[str]:
     return sorted(p.name for p in root.iterdir() if (p / "robot.yaml").is_file())
 
 
-def load_robot(name_or_path: str | Path) -> Robot:
+def load_robot(name_or_path: str | Path, config: str | Path | None = None) -> Robot:
     """Load a built-in robot by name, or a robot of your own from a path.
 
     Args:
-        name_or_path: A name of :func:`list_robots`; or the path of an MJCF (``.xml``) file with a
-            ``robot.yaml`` beside it; or the path of a folder with a ``robot.yaml``; or the path
-            of a URDF (``.urdf``) file, imported by :func:`qwalk.robots.urdf.load_urdf_robot` (legs,
-            soles, ranges and defaults found automatically; an optional override YAML beside it).
+        name_or_path: A name of :func:`list_robots`; or the path of an MJCF (``.xml``) file:
+            with a ``robot.yaml`` beside it, that describes it, else it is imported by
+            :func:`qwalk.robots.mjcf.load_mjcf_robot` (trunk, legs, soles, servos, ranges and
+            defaults found automatically); or the path of a folder with a ``robot.yaml``; or the
+            path of a URDF (``.urdf``) file, imported by :func:`qwalk.robots.urdf.load_urdf_robot`
+            (likewise; an optional override YAML beside it).
+        config: An override YAML for an imported robot (URDF, or MJCF without ``robot.yaml``),
+            the format of the URDF override file (:mod:`qwalk.robots.overrides`); it replaces
+            the one beside a URDF. Nothing need be written next to the model.
 
     Raises:
         RobotError: Unknown name (the message lists the built-in robots), unsupported file, bad
-            ``robot.yaml``, missing package of an optional model, or names of ``robot.yaml``
-            (joints, sites, bodies) the model does not have.
+            ``robot.yaml`` or config, a config for a robot described by a ``robot.yaml``,
+            missing package of an optional model, or names of ``robot.yaml`` (joints, sites,
+            bodies) the model does not have.
     """
     text = str(name_or_path)
     available = list_robots()
-    if text in available:
-        folder = models_dir() / text
-        return _load(folder / "robot.yaml", mjcf=None, builtin=True)
     path = Path(text).expanduser()
     if path.suffix.lower() == ".urdf":
-        return load_urdf_robot(path)
+        return load_urdf_robot(path, config)
+    if path.suffix.lower() == ".xml" and not (path.parent / "robot.yaml").is_file():
+        return load_mjcf_robot(path, config)
+    if config is not None:
+        raise RobotError(
+            f"{text}: a robot config applies to an imported URDF or MJCF file only; this robot "
+            "is described by its robot.yaml"
+        )
+    if text in available:
+        return _load(models_dir() / text / "robot.yaml", mjcf=None, builtin=True)
     if path.is_dir() and (path / "robot.yaml").is_file():
         return _load(path / "robot.yaml", mjcf=None, builtin=False)
     if path.suffix.lower() == ".xml":
         if not path.is_file():
             raise RobotError(f"{path}: no such MJCF file")
-        meta = path.parent / "robot.yaml"
-        if not meta.is_file():
-            raise RobotError(f"{path}: no robot.yaml beside the MJCF file ({meta})")
-        return _load(meta, mjcf=path.resolve(), builtin=False)
+        return _load(path.parent / "robot.yaml", mjcf=path.resolve(), builtin=False)
     raise RobotError(
         f"unknown robot {text!r}; the built-in robots are: {', '.join(available) or 'none'} "
-        "(or give the path of a URDF .urdf file, or of an MJCF .xml file with a robot.yaml "
-        "beside it)"
+        "(or give the path of a URDF .urdf or MJCF .xml file)"
     )
 
 

@@ -19,6 +19,14 @@ import numpy as np
 from qwalk.errors import RobotError
 from qwalk.geometry import SIDES
 from qwalk.robots.build import SiteSpec
+from qwalk.robots.stance import (
+    MIN_LEG_JOINTS,
+    PITCH_AXIS_ALIGNMENT,
+    SEED_KNEE_BEND,
+    bent_knee_seed,
+    sole_box,
+    sole_rotation,
+)
 from qwalk.robots.urdf.shapes import GEOM, Geom, geom_corners, rotation_quat, vec
 from qwalk.robots.urdf.tree import Node, head_transform
 
@@ -39,15 +47,9 @@ __all__ = [
     "sole_sites",
 ]
 
-MIN_LEG_JOINTS = 5
-"""Moving joints a leg needs between the trunk and its foot."""
 GROUND_TOLERANCE = 0.01
 """[m] A leaf link whose lowest point is this close to the robot's lowest point touches the
 ground at q = 0."""
-PITCH_AXIS_ALIGNMENT = 0.7
-"""|axis . y| above which a leg joint at q = 0 counts as a pitch joint (hip, knee, ankle)."""
-SEED_KNEE_BEND = 0.8
-"""[rad] Knee bend of the first IK seed (hip and ankle pitch take half of it each)."""
 FALLBACK_FOOT = (0.35, 0.2, 0.04)
 """Length, width and height of the box sole of a foot without geometry, in leg lengths."""
 
@@ -267,19 +269,10 @@ def _sole(
         frame = transform[:3, :3] @ box_rotation.reshape(3, 3)
     else:
         frame = head.world[:3, :3].T  # world-aligned at q = 0
-    # Snap the frame's axes: z the one closest to up at q = 0, x the one closest to forward.
-    world = head.world[:3, :3] @ frame
-    z_axis = int(np.argmax(np.abs(world[2])))
-    rest = [a for a in range(3) if a != z_axis]
-    x_axis = rest[int(np.argmax(np.abs(world[0, rest])))]
-    x = frame[:, x_axis] * np.sign(world[0, x_axis])
-    z = frame[:, z_axis] * np.sign(world[2, z_axis])
-    rotation = np.column_stack([x, np.cross(z, x), z])
+    rotation = sole_rotation(frame, head.world[:3, :3])
     points = [(geom_corners(g) @ t[:3, :3].T + t[:3, 3]) for g, t in geoms]
     if points:
-        local = np.vstack(points) @ rotation
-        low, high = local.min(axis=0), local.max(axis=0)
-        centre, half = rotation @ ((low + high) / 2.0), (high - low) / 2.0
+        centre, half = sole_box(np.vstack(points), rotation)
     else:
         length, width, height = (leg_length * r for r in FALLBACK_FOOT)
         half = np.array([length, width, height]) / 2.0
@@ -322,35 +315,11 @@ def imu_site(
 
 
 def _seed(nodes: list[Node], joints: tuple[str, ...], ranges: dict[str, Any]) -> dict[str, float]:
-    """A bent-knee first IK seed: hip pitch -a, knee 2a, ankle pitch -a about +y at q = 0.
-
-    The knee bends forward (the foot goes back) unless its limits allow only the other way.
-    Raises RobotError when a leg has fewer than three pitch joints.
-    """
+    """The :func:`~qwalk.robots.stance.bent_knee_seed` of a leg, its axes at q = 0."""
     by_joint = {n.joint.name: n for n in nodes if n.joint is not None}
-    pitch = []
+    axes = []
     for name in joints:
         node = by_joint[name]
-        axis = node.world[:3, :3] @ np.array(
-            node.joint.axis if node.joint.axis is not None else (1, 0, 0), float
-        )
-        if abs(axis[1]) / np.linalg.norm(axis) > PITCH_AXIS_ALIGNMENT:
-            pitch.append((name, float(np.sign(axis[1]))))
-    if len(pitch) < 3:
-        raise RobotError(
-            f"the leg {list(joints)} has {len(pitch)} pitch joints; qwalk needs a hip pitch, a "
-            "knee and an ankle pitch (axes along y at q = 0)"
-        )
-    (hip, s_hip), (ankle, s_ankle) = pitch[0], pitch[-1]
-    knee, s_knee = pitch[len(pitch) // 2]
-    bend = SEED_KNEE_BEND
-    knee_range = ranges.get(knee)
-    if knee_range is not None and not knee_range[0] <= bend / s_knee <= knee_range[1]:
-        bend = -bend
-    seed = {name: 0.0 for name in joints}
-    seed[hip], seed[knee], seed[ankle] = -bend / 2 / s_hip, bend / s_knee, -bend / 2 / s_ankle
-    for name, value in seed.items():
-        if ranges.get(name) is not None:
-            lo, hi = ranges[name]
-            seed[name] = float(np.clip(value, lo, hi))
-    return seed
+        axis = node.joint.axis if node.joint.axis is not None else (1, 0, 0)
+        axes.append((name, node.world[:3, :3] @ np.array(axis, float)))
+    return bent_knee_seed(axes, ranges)

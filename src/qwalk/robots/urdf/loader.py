@@ -3,7 +3,7 @@
 parse (:mod:`~qwalk.robots.urdf.tree`) → check (floating root, tree, masses, serial legs) →
 detect legs and feet (:mod:`~qwalk.robots.urdf.legs`) → build the spec
 (:mod:`~qwalk.robots.urdf.spec`, then the generic steps of :mod:`qwalk.robots.build`) → derive the
-defaults (:mod:`qwalk.robots.derive`) → apply the overrides (:mod:`~qwalk.robots.urdf.overrides`).
+defaults (:mod:`qwalk.robots.derive`) → apply the overrides (:mod:`qwalk.robots.overrides`).
 """
 
 from __future__ import annotations
@@ -11,7 +11,6 @@ from __future__ import annotations
 from dataclasses import replace
 from functools import partial
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import yourdfpy
@@ -20,8 +19,9 @@ from qwalk.errors import RobotError
 from qwalk.gait import WalkParams
 from qwalk.geometry import SIDES
 from qwalk.robots.build import ModelSource, pressure_sensor_names
-from qwalk.robots.derive import derive_default_params, derive_search_space
-from qwalk.robots.robot import ROBOT_SEARCH_KEYS, Robot, finalize_robot, merge_search_space
+from qwalk.robots.derive import derive_robot
+from qwalk.robots.overrides import override_arm_pose, read_overrides
+from qwalk.robots.robot import Robot, finalize_robot
 from qwalk.robots.urdf.checks import check_figures, check_names
 from qwalk.robots.urdf.collisions import collision_geoms, warn_missing_meshes
 from qwalk.robots.urdf.legs import (
@@ -34,12 +34,6 @@ from qwalk.robots.urdf.legs import (
     imu_site,
     sole_sites,
 )
-from qwalk.robots.urdf.overrides import (
-    override_arm_pose,
-    override_default_params,
-    override_search_space,
-    read_overrides,
-)
 from qwalk.robots.urdf.shapes import geom_corners
 from qwalk.robots.urdf.spec import Joint, build_spec, describe, servo_joints, servo_model
 from qwalk.robots.urdf.tree import Node, body_tree, moving_inertias, parse, tree_root
@@ -47,12 +41,13 @@ from qwalk.robots.urdf.tree import Node, body_tree, moving_inertias, parse, tree
 __all__ = ["load_urdf_robot"]
 
 
-def load_urdf_robot(path: str | Path) -> Robot:
+def load_urdf_robot(path: str | Path, config: str | Path | None = None) -> Robot:
     """Import the robot of a URDF file (see :mod:`qwalk.robots.urdf` for what is done).
 
     Args:
-        path: The ``.urdf`` file; an override YAML beside it
-            (:func:`~qwalk.robots.urdf.overrides.override_path`) is read.
+        path: The ``.urdf`` file.
+        config: The override YAML (:mod:`qwalk.robots.overrides`); default: the one beside the
+            URDF (:func:`qwalk.robots.overrides.override_path`), if any.
 
     Raises:
         RobotError: with one line naming what is missing or wrong: the file, unique names,
@@ -62,7 +57,7 @@ def load_urdf_robot(path: str | Path) -> Robot:
     path = Path(path).expanduser()
     if not path.is_file():
         raise RobotError(f"{path}: no such URDF file")
-    overrides, where = read_overrides(path)
+    overrides, where = read_overrides(path, config)
     urdf = _checked(path)
     root, skip = tree_root(path, urdf)
     trunk = str(overrides.get("trunk", root))
@@ -106,7 +101,7 @@ def load_urdf_robot(path: str | Path) -> Robot:
         search_space={},
         model_source=replace(source, add_sites=tuple(sites), servos=servo_model(name, joints)),
     )
-    return _derived(finalize_robot(robot), overrides, path, where)
+    return derive_robot(finalize_robot(robot), overrides, path, where)
 
 
 def _checked(path: Path) -> yourdfpy.URDF:
@@ -139,16 +134,3 @@ def _top(nodes: list[Node]) -> float:
         for n in nodes
         for g in (n.geoms or [])
     )
-
-
-def _derived(robot: Robot, overrides: dict[str, Any], path: Path, where: Path | None) -> Robot:
-    """``robot`` with its stance, defaults and search ranges from the kinematics; the overrides
-    have the last word."""
-    params, seed, standing = derive_default_params(robot)
-    params = override_default_params(params, overrides, where)
-    robot = replace(robot, default_params=params, ik_seed=seed, standing_trunk_height=standing)
-    own = override_search_space(derive_search_space(robot), overrides, where)
-    missing = [k for k in ROBOT_SEARCH_KEYS if k not in own]
-    if missing:
-        raise RobotError(f"{path}: no search range for {missing}")
-    return replace(robot, search_space=merge_search_space(own, where or path))

@@ -22,6 +22,7 @@ import mujoco
 import numpy as np
 
 from qwalk.errors import RobotError
+from qwalk.robots.overrides import per_joint
 from qwalk.robots.servos import ServoModel, ServoSpec
 from qwalk.robots.urdf.limits import (
     DEFAULT_EFFORT_PER_WEIGHT,
@@ -31,7 +32,6 @@ from qwalk.robots.urdf.limits import (
     joint_limits,
     warn_defaults,
 )
-from qwalk.robots.urdf.overrides import per_joint
 from qwalk.robots.urdf.shapes import Geom, rotation_quat, vec
 from qwalk.robots.urdf.tree import Node
 

@@ -1,5 +1,9 @@
-"""The override YAML beside a URDF (``robot.urdf.yaml`` or ``robot.qwalk.yaml``): where
-detection fails or a figure needs changing, it has the last word."""
+"""The override YAML of an imported robot (URDF or MJCF): where detection fails or a figure
+needs changing, it has the last word.
+
+It lies beside the URDF (``robot.urdf.yaml`` or ``robot.qwalk.yaml``), or anywhere when given
+explicitly (``load_robot(path, config=...)``, ``--robot-config``; the only way for an MJCF file,
+so that nothing need be written next to a model installed by another package)."""
 
 from __future__ import annotations
 
@@ -20,6 +24,7 @@ __all__ = [
     "override_path",
     "override_search_space",
     "per_joint",
+    "read_override_file",
     "read_overrides",
 ]
 
@@ -41,7 +46,7 @@ OVERRIDE_KEYS = (
     "default_params",
     "search_space",
 )
-"""Keys of the override YAML beside a URDF."""
+"""Keys of the override YAML of an imported robot."""
 
 
 def override_path(urdf: Path) -> Path | None:
@@ -52,11 +57,29 @@ def override_path(urdf: Path) -> Path | None:
     return None
 
 
-def read_overrides(urdf: Path) -> tuple[dict[str, Any], Path | None]:
-    """The override mapping of a URDF and its path (``{}, None`` without one), keys checked."""
-    path = override_path(urdf)
+def read_overrides(
+    model: Path, config: str | Path | None = None
+) -> tuple[dict[str, Any], Path | None]:
+    """The override mapping of an imported robot and its path (``{}, None`` without one).
+
+    ``config`` (a YAML file) if given, else the file beside a URDF (:func:`override_path`).
+    """
+    if config is not None:
+        return read_override_file(Path(config).expanduser())
+    path = override_path(model) if model.suffix.lower() == ".urdf" else None
     if path is None:
         return {}, None
+    return read_override_file(path)
+
+
+def read_override_file(path: Path) -> tuple[dict[str, Any], Path]:
+    """The override mapping of the YAML file ``path``, keys checked, and ``path``.
+
+    Raises:
+        RobotError: no such file, not YAML, not a mapping, unknown keys, bad ``soles``/``legs``.
+    """
+    if not path.is_file():
+        raise RobotError(f"{path}: no such robot config file")
     try:
         data = yaml.safe_load(path.read_text()) or {}
     except yaml.YAMLError as error:

@@ -1,0 +1,258 @@
+"""The trunk, legs, feet, soles and IMU of an MJCF model, found in its standing pose.
+
+The standing pose is the keyframe ``stand`` or ``home`` if the model has one, else ``qpos0``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from qwalk.errors import RobotError
+from qwalk.geometry import SIDES, quat_from_matrix
+from qwalk.robots.build import SiteSpec, colliding
+from qwalk.robots.stance import MIN_LEG_JOINTS, bent_knee_seed, sole_box, sole_rotation
+from qwalk.robots.urdf.legs import GROUND_TOLERANCE
+
+__all__ = [
+    "COLLISION_GROUP",
+    "STAND_KEYS",
+    "Foot",
+    "enable_collisions",
+    "find_feet",
+    "find_trunk",
+    "imu_site",
+    "leg_seed",
+    "sole_sites",
+    "stand_qpos",
+    "unique_name",
+]
+
+STAND_KEYS = ("stand", "home")
+"""Names of the keyframe that holds the standing pose (the first one the model has)."""
+COLLISION_GROUP = 3
+"""Geom group of the collision geoms in a model whose geoms collide only through contact pairs
+(the MuJoCo Menagerie's convention, e.g. Apptronik Apollo)."""
+_HINGE_OR_SLIDE = (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))
+
+
+@dataclass(frozen=True, kw_only=True)
+class Foot:
+    """A foot: the body of its collision geoms and the leg joints above it, hip first."""
+
+    body: int
+    joints: tuple[str, ...]
+    lowest: float
+    """[m] world z of its lowest collision point in the standing pose."""
+
+
+def stand_qpos(model: mujoco.MjModel) -> np.ndarray:
+    """The standing pose: the qpos of keyframe ``stand`` / ``home``, else ``qpos0``."""
+    names = [model.key(i).name for i in range(model.nkey)]
+    for key in STAND_KEYS:
+        if key in names:
+            return model.key_qpos[names.index(key)].copy()
+    return model.qpos0.copy()
+
+
+def enable_collisions(spec: mujoco.MjSpec) -> None:
+    """Make the group-3 geoms collide when no geom does (a model that collides only through
+    ``<contact><pair>`` of its scene file); and give every geom priority 0 so that the floor's
+    contact settings hold (qwalk's terrain)."""
+    if not any(colliding(g) for g in spec.geoms):
+        for geom in spec.geoms:
+            if geom.group == COLLISION_GROUP:
+                geom.contype, geom.conaffinity = 1, 1
+    for geom in spec.geoms:
+        geom.priority = 0
+
+
+def find_trunk(path: Path, model: mujoco.MjModel, named: str | None) -> int:
+    """The trunk body: ``named``, else the body with the free joint, else the heaviest child of
+    the world."""
+    if named is not None:
+        body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, named)
+        if body < 0:
+            raise RobotError(f"{path}: trunk names no body {named!r}")
+        return body
+    free = [
+        int(model.jnt_bodyid[j])
+        for j in range(model.njnt)
+        if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE
+    ]
+    if len(free) > 1:
+        raise RobotError(f"{path}: {len(free)} free joints; name the trunk body (trunk:)")
+    if free:
+        return free[0]
+    roots = [b for b in range(1, model.nbody) if model.body_parentid[b] == 0]
+    return max(roots, key=lambda b: model.body_subtreemass[b])
+
+
+def _chain(model: mujoco.MjModel, body: int, trunk: int) -> tuple[str, ...] | None:
+    """The hinge and slide joints from below ``trunk`` down to ``body``, trunk first (None if
+    ``body`` is not below the trunk)."""
+    joints: list[str] = []
+    while body != trunk:
+        if body == 0:
+            return None
+        first = model.body_jntadr[body]
+        for j in reversed(range(first, first + model.body_jntnum[body])):
+            if int(model.jnt_type[j]) in _HINGE_OR_SLIDE:
+                joints.append(model.joint(j).name)
+        body = int(model.body_parentid[body])
+    return tuple(reversed(joints))
+
+
+def _geom_points(model: mujoco.MjModel, data: mujoco.MjData, geom: int) -> np.ndarray:
+    """(8, 3) world corners of the bounding box of ``geom``."""
+    centre, half = model.geom_aabb[geom, :3], model.geom_aabb[geom, 3:]
+    signs = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
+    local = centre + signs * half
+    return local @ data.geom_xmat[geom].reshape(3, 3).T + data.geom_xpos[geom]
+
+
+def collision_geoms(model: mujoco.MjModel, body: int) -> list[int]:
+    """The colliding geoms of ``body``."""
+    first = model.body_geomadr[body]
+    return [
+        g
+        for g in range(first, first + model.body_geomnum[body])
+        if model.geom_contype[g] or model.geom_conaffinity[g]
+    ]
+
+
+def _lowest(model: mujoco.MjModel, data: mujoco.MjData, body: int) -> float | None:
+    geoms = collision_geoms(model, body)
+    if not geoms:
+        return None
+    return float(min(_geom_points(model, data, g)[:, 2].min() for g in geoms))
+
+
+def find_feet(
+    path: Path, model: mujoco.MjModel, data: mujoco.MjData, trunk: int, hint: str
+) -> dict[str, Foot]:
+    """The two bodies lowest in the standing pose (within GROUND_TOLERANCE) at the end of at
+    least MIN_LEG_JOINTS joints from the trunk; the one at +y of the trunk is the left foot."""
+    lowest = {b: _lowest(model, data, b) for b in range(1, model.nbody)}
+    below = {b: z for b, z in lowest.items() if z is not None and _chain(model, b, trunk)}
+    if not below:
+        raise RobotError(f"{path}: no colliding geoms below the trunk body")
+    ground = min(below.values())
+    feet, short = [], []
+    for body, z in sorted(below.items(), key=lambda item: item[1]):
+        joints = _chain(model, body, trunk) or ()
+        if z > ground + GROUND_TOLERANCE:
+            continue
+        if len(joints) < MIN_LEG_JOINTS:
+            short.append(f"{model.body(body).name!r} ({len(joints)} joints)")
+        elif all(foot.joints != joints for foot in feet):
+            feet.append(Foot(body=body, joints=joints, lowest=z))
+    if len(feet) != 2:
+        found = ", ".join(repr(model.body(f.body).name) for f in feet) or "none"
+        too_short = f"; legs of fewer joints: {', '.join(short)}" if short else ""
+        raise RobotError(
+            f"{path}: no two legs: {len(feet)} bodies touch the ground in the standing pose at "
+            f"the end of >= {MIN_LEG_JOINTS} joints from the trunk ({found}){too_short}; "
+            f"name the feet in {hint} (soles: {{left: BODY, right: BODY}})"
+        )
+    return _sided(path, model, data, trunk, feet)
+
+
+def named_feet(
+    path: Path, model: mujoco.MjModel, data: mujoco.MjData, trunk: int, named: dict[str, Any]
+) -> dict[str, Foot]:
+    """The feet of the bodies named per side (``soles:`` of the config)."""
+    feet = {}
+    for side in SIDES:
+        body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, str(named[side]))
+        joints = _chain(model, body, trunk) if body >= 0 else None
+        if not joints:
+            raise RobotError(f"{path}: soles.{side} names no body below the trunk: {named[side]!r}")
+        lowest = _lowest(model, data, body)
+        if lowest is None:
+            raise RobotError(f"{path}: the {side} foot {named[side]!r} has no colliding geoms")
+        feet[side] = Foot(body=body, joints=joints, lowest=lowest)
+    return feet
+
+
+def _sided(
+    path: Path, model: mujoco.MjModel, data: mujoco.MjData, trunk: int, feet: list[Foot]
+) -> dict[str, Foot]:
+    trunk_rot = data.xmat[trunk].reshape(3, 3)
+    y = [float((trunk_rot.T @ (data.xpos[f.body] - data.xpos[trunk]))[1]) for f in feet]
+    if abs(y[0] - y[1]) < 1e-6:
+        raise RobotError(f"{path}: no two legs: both feet lie at the same y")
+    left, right = (feet[0], feet[1]) if y[0] > y[1] else (feet[1], feet[0])
+    shared = sorted(set(left.joints) & set(right.joints))
+    if shared:
+        raise RobotError(f"{path}: the legs share the joints {shared}; name the trunk (trunk:)")
+    return {"left": left, "right": right}
+
+
+def sole_sites(
+    model: mujoco.MjModel, data: mujoco.MjData, feet: dict[str, Foot], names: dict[str, str]
+) -> tuple[list[SiteSpec], tuple[float, float]]:
+    """A sole site per foot at the bottom centre of the box around its collision geoms, in the
+    frame of its largest box geom (else of the body) snapped to the world axes; the mean
+    (length, width) [m] of the soles."""
+    sites, sizes = [], []
+    for side, foot in feet.items():
+        body_rot = data.xmat[foot.body].reshape(3, 3)
+        body_pos = data.xpos[foot.body]
+        geoms = collision_geoms(model, foot.body)
+        points = np.vstack([(_geom_points(model, data, g) - body_pos) @ body_rot for g in geoms])
+        boxes = [g for g in geoms if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX]
+        frame = np.eye(3)
+        if boxes:
+            largest = max(boxes, key=lambda g: float(np.prod(model.geom_size[g])))
+            frame = body_rot.T @ data.geom_xmat[largest].reshape(3, 3)
+        rotation = sole_rotation(frame, body_rot)
+        centre, half = sole_box(points, rotation)
+        bottom = centre - rotation[:, 2] * half[2]
+        sites.append(
+            SiteSpec(
+                name=names[side],
+                body=model.body(foot.body).name,
+                pos=tuple(float(v) for v in bottom),
+                quat=tuple(float(v) for v in quat_from_matrix(rotation)),
+            )
+        )
+        sizes.append((2.0 * half[0], 2.0 * half[1]))
+    return sites, (float(np.mean([s[0] for s in sizes])), float(np.mean([s[1] for s in sizes])))
+
+
+def imu_site(model: mujoco.MjModel, trunk: int, named: str | None) -> tuple[str, SiteSpec | None]:
+    """The IMU site: ``named``; else a site of the trunk body whose name contains ``imu``; else a
+    new site at the trunk origin (returned to be added)."""
+    if named is not None:
+        return named, None
+    for s in range(model.nsite):
+        if model.site_bodyid[s] == trunk and "imu" in model.site(s).name.lower():
+            return model.site(s).name, None
+    name = unique_name(model, mujoco.mjtObj.mjOBJ_SITE, "imu")
+    return name, SiteSpec(name=name, body=model.body(trunk).name, pos=(0.0, 0.0, 0.0))
+
+
+def unique_name(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str) -> str:
+    """``name``, or ``qwalk_<name>`` if the model has an object of that kind and name."""
+    return name if mujoco.mj_name2id(model, kind, name) < 0 else f"qwalk_{name}"
+
+
+def leg_seed(
+    model: mujoco.MjModel, data: mujoco.MjData, feet: dict[str, Foot]
+) -> dict[str, float]:
+    """The bent-knee IK seed of both legs (their axes in the standing pose), left first."""
+    seed = {}
+    for foot in feet.values():
+        axes, ranges = [], {}
+        for name in foot.joints:
+            joint = model.joint(name).id
+            axes.append((name, data.xaxis[joint].copy()))
+            if model.jnt_limited[joint]:
+                ranges[name] = (float(model.jnt_range[joint, 0]), float(model.jnt_range[joint, 1]))
+        seed.update(bent_knee_seed(axes, ranges))
+    return seed
