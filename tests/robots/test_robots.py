@@ -70,8 +70,7 @@ def test_unknown_robot_lists_the_available_ones() -> None:
         load_robot("no_such_robot")
     assert str(error.value) == (
         f"unknown robot 'no_such_robot'; the built-in robots are: {', '.join(list_robots())} "
-        "(or give the path of a URDF .urdf file, or of an MJCF .xml file with a robot.yaml "
-        "beside it)"
+        "(or give the path of a URDF .urdf or MJCF .xml file)"
     )
 
 
@@ -80,9 +79,9 @@ def test_urdf_path_goes_to_the_urdf_import(tmp_path: Path) -> None:
         load_robot(tmp_path / "robot.urdf")
 
 
-def test_mjcf_without_robot_yaml(tmp_path: Path) -> None:
+def test_mjcf_without_robot_yaml_goes_to_the_mjcf_import(tmp_path: Path) -> None:
     (tmp_path / "robot.xml").write_text("<mujoco/>")
-    with pytest.raises(RobotError, match=r"no robot\.yaml beside the MJCF file"):
+    with pytest.raises(RobotError, match=r"no body below the world body"):
         load_robot(tmp_path / "robot.xml")
 
 

@@ -16,8 +16,20 @@ def add_robot(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--robot",
         default="wolfgang",
-        help="built-in robot name or path to a robot (default wolfgang)",
+        help="built-in robot name or path to a robot: a URDF, or an MJCF file (default wolfgang)",
     )
+    parser.add_argument(
+        "--robot-config",
+        metavar="YAML",
+        help="overrides for an imported URDF or MJCF robot (format of robot.urdf.yaml)",
+    )
+
+
+def robot_of(args: argparse.Namespace):  # type: ignore[no-untyped-def]
+    """The robot of ``--robot`` and ``--robot-config``."""
+    from qwalk.robots import load_robot
+
+    return load_robot(args.robot, getattr(args, "robot_config", None))
 
 
 def add_json(parser: argparse.ArgumentParser) -> None:
@@ -54,12 +66,13 @@ def stabilizer(args: argparse.Namespace):  # type: ignore[no-untyped-def]
     return stabilizer_config(args.stabilizer, args.stabilizer_set)
 
 
-def load_params(robot_name: str, params_path: str | None):  # type: ignore[no-untyped-def]
-    """The robot and its parameters: ``params_path`` if given, else the robot's defaults."""
+def load_params(args: argparse.Namespace):  # type: ignore[no-untyped-def]
+    """The robot of ``--robot`` (:func:`robot`) and its parameters: ``--params`` if given, else
+    the robot's defaults."""
     from qwalk.gait import WalkParams
-    from qwalk.robots import load_robot
 
-    robot = load_robot(robot_name)
+    robot = robot_of(args)
+    params_path = args.params
     if params_path is None:
         return robot, robot.default_params
     return robot, WalkParams.from_yaml(params_path)

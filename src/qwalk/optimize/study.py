@@ -56,6 +56,8 @@ class StudyConfig:
     """Everything that defines a study run; workers rebuild their study from it."""
 
     robot: str
+    robot_config: str = ""
+    """Override YAML of an imported robot (``load_robot(robot, config=...)``); empty: none."""
     sampler: str = "recipe"
     storage: str = ""
     """Optuna storage URL; empty means sqlite:///studies/<robot>.db."""
@@ -285,7 +287,7 @@ def _process_alive(pid: int) -> bool:
 def run_worker(config: StudyConfig, worker: int, n_trials: int) -> None:
     """One worker process: load the study and run its share of trials."""
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    robot = load_robot(config.robot)
+    robot = load_robot(config.robot, config.robot_config or None)
     study = create_study(config, worker=worker)
     objective = make_objective(robot, config)
     started = 0
@@ -356,7 +358,8 @@ def optimize(
     config: StudyConfig, *, on_progress: Callable[[Progress], None] | None = None
 ) -> OptimizeResult:
     """Run ``config.trials`` more trials on the study with ``config.jobs`` worker processes."""
-    robot = load_robot(config.robot)  # fail fast on a bad robot before any worker starts
+    # Fail fast on a bad robot before any worker starts.
+    robot = load_robot(config.robot, config.robot_config or None)
     study = create_study(config)
     fail_orphaned_trials(study)
     for params in config.enqueue:

@@ -71,6 +71,15 @@ DEFAULT_HEIGHT_RATIO = 0.85
 """Default trunk height per H (Wolfgang's tuned 0.396 m is 0.91 H, OP3's 0.21 m is 0.76 H)."""
 DEFAULT_FOOT_RISE_RATIO = 0.15
 """Default foot rise per H (Wolfgang 0.14 H, OP3 0.18 H)."""
+REFERENCE_LEG_HEIGHT = 0.43
+"""[m] Wolfgang's straight-leg height H, for which the default step timing was tuned. A taller
+robot's legs swing slower: its default freq scales like a pendulum's, by sqrt(this / H)."""
+TALL_DOUBLE_SUPPORT_RATIO = 0.2
+"""Default double_support_ratio of a robot taller than the reference (the OP3's tuned value): a
+heavy robot needs time to shift its weight between the feet."""
+MAX_DEFAULT_FOOT_RISE = 0.06
+"""[m] Highest default foot rise (Wolfgang's 0.14 H): a taller robot need not lift its feet
+higher above the same floor, and a high swing of a heavy leg unbalances it."""
 FOOT_GAP_RATIO = 0.2
 """The default foot distance leaves at least this fraction of the foot width between the feet."""
 BALANCE_ITERATIONS = 4
@@ -227,14 +236,26 @@ def _com_offset(robot: Robot, model: mujoco.MjModel, q: np.ndarray) -> np.ndarra
     return (sole_to_world.T @ (data.subtree_com[0] - middle))[:2]
 
 
+def _timing(params: WalkParams, top: float) -> WalkParams:
+    """``params`` with the step timing of a robot of straight-leg height ``top`` [m]."""
+    if top <= REFERENCE_LEG_HEIGHT:
+        return params
+    return params.replace(
+        freq=params.freq * math.sqrt(REFERENCE_LEG_HEIGHT / top),
+        double_support_ratio=TALL_DOUBLE_SUPPORT_RATIO,
+    )
+
+
 def derive_default_params(robot: Robot) -> tuple[WalkParams, dict[str, float], float]:
     """Default walk parameters scaled from the legs, the trunk balanced over the feet.
 
     With H the straight-leg height (:func:`stance_height_limit`): foot_distance = the q = 0 sole
     spacing, at least (1 + FOOT_GAP_RATIO) foot widths; trunk_height = DEFAULT_HEIGHT_RATIO H;
-    foot_rise = DEFAULT_FOOT_RISE_RATIO H; trunk_z_movement 0; trunk_x_offset / trunk_y_offset put
-    the centre of mass of the standing pose over the middle of the soles. Timing and trunk shape
-    keep the :class:`WalkParams` defaults.
+    foot_rise = DEFAULT_FOOT_RISE_RATIO H, at most MAX_DEFAULT_FOOT_RISE; trunk_z_movement 0;
+    trunk_x_offset / trunk_y_offset put the centre of mass of the standing pose over the middle of
+    the soles. Timing and trunk shape keep the :class:`WalkParams` defaults, but for a robot
+    taller than REFERENCE_LEG_HEIGHT: freq times sqrt(REFERENCE_LEG_HEIGHT / H) and
+    double_support_ratio TALL_DOUBLE_SUPPORT_RATIO.
 
     Returns:
         (parameters, ik_seed = the leg angles of their standing pose [rad], standing trunk
@@ -243,10 +264,10 @@ def derive_default_params(robot: Robot) -> tuple[WalkParams, dict[str, float], f
     reach = _Reach(robot)
     d = max(reach.sole_spacing_at_zero(), (1.0 + FOOT_GAP_RATIO) * robot.foot_size[1])
     top = reach.highest(d)
-    params = WalkParams().replace(
+    params = _timing(WalkParams(), top).replace(
         foot_distance=d,
         trunk_height=DEFAULT_HEIGHT_RATIO * top,
-        foot_rise=DEFAULT_FOOT_RISE_RATIO * top,
+        foot_rise=min(DEFAULT_FOOT_RISE_RATIO * top, MAX_DEFAULT_FOOT_RISE),
         trunk_z_movement=0.0,
         trunk_x_offset=0.0,
         trunk_y_offset=0.0,

@@ -100,7 +100,7 @@ def _run_tune_pid(args: argparse.Namespace) -> int:
     from qwalk.control import StabilizerConfig
     from qwalk.evaluation import tune_pid
 
-    robot, params = options.load_params(args.robot, args.params)
+    robot, params = options.load_params(args)
     result = tune_pid(
         robot,
         params=params,

@@ -41,11 +41,10 @@ def register_optimize(commands: options.Commands) -> None:
 def _run_optimize(args: argparse.Namespace) -> int:
     from qwalk.cli.report import ProgressDisplay
     from qwalk.optimize import create_study, optimize
-    from qwalk.robots import load_robot
 
     config = _study_config(args)
     # Bad robots and storages are reported before the progress bar starts.
-    load_robot(config.robot)
+    options.robot_of(args)
     create_study(config)
     with ProgressDisplay(config) as display:
         outcome = optimize(config, on_progress=display.update)
@@ -80,6 +79,7 @@ def _study_config(args: argparse.Namespace):  # type: ignore[no-untyped-def]
 
     return StudyConfig(
         robot=args.robot,
+        robot_config=args.robot_config or "",
         sampler=args.sampler,
         storage=args.storage or "",
         study_name=args.study or "",
@@ -91,17 +91,16 @@ def _study_config(args: argparse.Namespace):  # type: ignore[no-untyped-def]
         recipe_independent=args.recipe_independent,
         heartbeat_interval=args.heartbeat_interval,
         grace_period=args.grace_period,
-        enqueue=tuple(_enqueued(args.robot, path) for path in args.enqueue),
+        enqueue=tuple(_enqueued(args, path) for path in args.enqueue),
     )
 
 
-def _enqueued(robot_name: str, path: str):  # type: ignore[no-untyped-def]
+def _enqueued(args: argparse.Namespace, path: str):  # type: ignore[no-untyped-def]
     """A parameter set to try first: a YAML file, or ``default`` for the robot's defaults."""
     from qwalk.gait import WalkParams
-    from qwalk.robots import load_robot
 
     if path == "default":
-        return load_robot(robot_name).default_params
+        return options.robot_of(args).default_params
     return WalkParams.from_yaml(path)
 
 
@@ -123,7 +122,7 @@ def _run_export(args: argparse.Namespace) -> int:
     storage = args.storage or f"sqlite:///studies/{Path(args.robot).stem}.db"
     study = load_existing_study(args.study or f"{Path(args.robot).stem}-recipe", storage)
     trial = best_trial(study)
-    robot = load_robot(study.user_attrs.get("robot", args.robot))
+    robot = load_robot(study.user_attrs.get("robot", args.robot), args.robot_config)
     params = trial_params(trial, robot)
     out = Path(args.out)
     if args.format == "bitbots":

@@ -103,7 +103,7 @@ def register_plot(commands: options.Commands) -> None:
 def _run_plot(args: argparse.Namespace) -> int:
     from qwalk.cli.plot import plot_trajectories
 
-    _, params = options.load_params(args.robot, args.params)
+    _, params = options.load_params(args)
     out = plot_trajectories(params, tuple(args.cmd), args.seconds, Path(args.out))
     print(f"wrote {out}")
     return 0
@@ -125,7 +125,7 @@ def register_walk(commands: options.Commands) -> None:
 def _run_walk(args: argparse.Namespace) -> int:
     from qwalk.evaluation import run_walk
 
-    robot, params = options.load_params(args.robot, args.params)
+    robot, params = options.load_params(args)
     report = run_walk(
         robot,
         params,
@@ -159,7 +159,7 @@ def _run_evaluate(args: argparse.Namespace) -> int:
     from qwalk.cli.report import evaluation_table, plausibility_table
     from qwalk.evaluation import evaluate
 
-    robot, params = options.load_params(args.robot, args.params)
+    robot, params = options.load_params(args)
     result = evaluate(
         robot, params, protocol=args.protocol, seed=args.seed, stabilizer=options.stabilizer(args)
     )

@@ -89,6 +89,8 @@ def find_trunk(path: Path, model: mujoco.MjModel, named: str | None) -> int:
     if free:
         return free[0]
     roots = [b for b in range(1, model.nbody) if model.body_parentid[b] == 0]
+    if not roots:
+        raise RobotError(f"{path}: no body below the world body; qwalk needs a robot")
     return max(roots, key=lambda b: model.body_subtreemass[b])
 
 
@@ -242,9 +244,7 @@ def unique_name(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str) -> str:
     return name if mujoco.mj_name2id(model, kind, name) < 0 else f"qwalk_{name}"
 
 
-def leg_seed(
-    model: mujoco.MjModel, data: mujoco.MjData, feet: dict[str, Foot]
-) -> dict[str, float]:
+def leg_seed(model: mujoco.MjModel, data: mujoco.MjData, feet: dict[str, Foot]) -> dict[str, float]:
     """The bent-knee IK seed of both legs (their axes in the standing pose), left first."""
     seed = {}
     for foot in feet.values():

@@ -46,8 +46,7 @@ def load_urdf_robot(path: str | Path, config: str | Path | None = None) -> Robot
 
     Args:
         path: The ``.urdf`` file.
-        config: The override YAML (:mod:`qwalk.robots.overrides`); default: the one beside the
-            URDF (:func:`qwalk.robots.overrides.override_path`), if any.
+        config: The override YAML (:mod:`qwalk.robots.overrides`); default: the one beside it.
 
     Raises:
         RobotError: with one line naming what is missing or wrong: the file, unique names,
