@@ -72,10 +72,13 @@ DEFAULT_HEIGHT_RATIO = 0.85
 DEFAULT_FOOT_RISE_RATIO = 0.15
 """Default foot rise per H (Wolfgang 0.14 H, OP3 0.18 H)."""
 REFERENCE_LEG_HEIGHT = 0.43
-"""[m] Wolfgang's straight-leg height H, for which the default step timing was tuned. A taller
+"""[m] Wolfgang's straight-leg height H, for which the default step timing was tuned. A tall
 robot's legs swing slower: its default freq scales like a pendulum's, by sqrt(this / H)."""
+TALL_LEG_HEIGHT = 0.6
+"""[m] Straight-leg height H above which a robot is tall (a G1, an Apollo) and gets the scaled
+timing; the kid-size robots (Wolfgang, the OP3, the test bipeds) keep the default timing."""
 TALL_DOUBLE_SUPPORT_RATIO = 0.2
-"""Default double_support_ratio of a robot taller than the reference (the OP3's tuned value): a
+"""Default double_support_ratio of a tall robot (the OP3's tuned value): a
 heavy robot needs time to shift its weight between the feet."""
 MAX_DEFAULT_FOOT_RISE = 0.06
 """[m] Highest default foot rise (Wolfgang's 0.14 H): a taller robot need not lift its feet
@@ -238,7 +241,7 @@ def _com_offset(robot: Robot, model: mujoco.MjModel, q: np.ndarray) -> np.ndarra
 
 def _timing(params: WalkParams, top: float) -> WalkParams:
     """``params`` with the step timing of a robot of straight-leg height ``top`` [m]."""
-    if top <= REFERENCE_LEG_HEIGHT:
+    if top <= TALL_LEG_HEIGHT:
         return params
     return params.replace(
         freq=params.freq * math.sqrt(REFERENCE_LEG_HEIGHT / top),
@@ -254,7 +257,7 @@ def derive_default_params(robot: Robot) -> tuple[WalkParams, dict[str, float], f
     foot_rise = DEFAULT_FOOT_RISE_RATIO H, at most MAX_DEFAULT_FOOT_RISE; trunk_z_movement 0;
     trunk_x_offset / trunk_y_offset put the centre of mass of the standing pose over the middle of
     the soles. Timing and trunk shape keep the :class:`WalkParams` defaults, but for a robot
-    taller than REFERENCE_LEG_HEIGHT: freq times sqrt(REFERENCE_LEG_HEIGHT / H) and
+    with H above TALL_LEG_HEIGHT: freq times sqrt(REFERENCE_LEG_HEIGHT / H) and
     double_support_ratio TALL_DOUBLE_SUPPORT_RATIO.
 
     Returns:
