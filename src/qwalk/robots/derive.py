@@ -31,6 +31,9 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -39,9 +42,15 @@ from qwalk.errors import RobotError
 from qwalk.gait import WalkParams
 from qwalk.geometry import SIDES
 from qwalk.kinematics import LegIK, standing_leg_angles
-from qwalk.robots.robot import Robot
+from qwalk.robots.overrides import override_default_params, override_search_space
+from qwalk.robots.robot import ROBOT_SEARCH_KEYS, Robot, merge_search_space
 
-__all__ = ["derive_default_params", "derive_search_space", "stance_height_limit"]
+__all__ = [
+    "derive_default_params",
+    "derive_robot",
+    "derive_search_space",
+    "stance_height_limit",
+]
 
 REACH_POSITION_TOLERANCE = 1e-3
 """[m] A sole closer than this to its target is reached."""
@@ -62,6 +71,18 @@ DEFAULT_HEIGHT_RATIO = 0.85
 """Default trunk height per H (Wolfgang's tuned 0.396 m is 0.91 H, OP3's 0.21 m is 0.76 H)."""
 DEFAULT_FOOT_RISE_RATIO = 0.15
 """Default foot rise per H (Wolfgang 0.14 H, OP3 0.18 H)."""
+REFERENCE_LEG_HEIGHT = 0.43
+"""[m] Wolfgang's straight-leg height H, for which the default step timing was tuned. A tall
+robot's legs swing slower: its default freq scales like a pendulum's, by sqrt(this / H)."""
+TALL_LEG_HEIGHT = 0.6
+"""[m] Straight-leg height H above which a robot is tall (a G1, an Apollo) and gets the scaled
+timing; the kid-size robots (Wolfgang, the OP3, the test bipeds) keep the default timing."""
+TALL_DOUBLE_SUPPORT_RATIO = 0.2
+"""Default double_support_ratio of a tall robot (the OP3's tuned value): a
+heavy robot needs time to shift its weight between the feet."""
+MAX_DEFAULT_FOOT_RISE = 0.06
+"""[m] Highest default foot rise (Wolfgang's 0.14 H): a taller robot need not lift its feet
+higher above the same floor, and a high swing of a heavy leg unbalances it."""
 FOOT_GAP_RATIO = 0.2
 """The default foot distance leaves at least this fraction of the foot width between the feet."""
 BALANCE_ITERATIONS = 4
@@ -218,14 +239,26 @@ def _com_offset(robot: Robot, model: mujoco.MjModel, q: np.ndarray) -> np.ndarra
     return (sole_to_world.T @ (data.subtree_com[0] - middle))[:2]
 
 
+def _timing(params: WalkParams, top: float) -> WalkParams:
+    """``params`` with the step timing of a robot of straight-leg height ``top`` [m]."""
+    if top <= TALL_LEG_HEIGHT:
+        return params
+    return params.replace(
+        freq=params.freq * math.sqrt(REFERENCE_LEG_HEIGHT / top),
+        double_support_ratio=TALL_DOUBLE_SUPPORT_RATIO,
+    )
+
+
 def derive_default_params(robot: Robot) -> tuple[WalkParams, dict[str, float], float]:
     """Default walk parameters scaled from the legs, the trunk balanced over the feet.
 
     With H the straight-leg height (:func:`stance_height_limit`): foot_distance = the q = 0 sole
     spacing, at least (1 + FOOT_GAP_RATIO) foot widths; trunk_height = DEFAULT_HEIGHT_RATIO H;
-    foot_rise = DEFAULT_FOOT_RISE_RATIO H; trunk_z_movement 0; trunk_x_offset / trunk_y_offset put
-    the centre of mass of the standing pose over the middle of the soles. Timing and trunk shape
-    keep the :class:`WalkParams` defaults.
+    foot_rise = DEFAULT_FOOT_RISE_RATIO H, at most MAX_DEFAULT_FOOT_RISE; trunk_z_movement 0;
+    trunk_x_offset / trunk_y_offset put the centre of mass of the standing pose over the middle of
+    the soles. Timing and trunk shape keep the :class:`WalkParams` defaults, but for a robot
+    with H above TALL_LEG_HEIGHT: freq times sqrt(REFERENCE_LEG_HEIGHT / H) and
+    double_support_ratio TALL_DOUBLE_SUPPORT_RATIO.
 
     Returns:
         (parameters, ik_seed = the leg angles of their standing pose [rad], standing trunk
@@ -234,10 +267,10 @@ def derive_default_params(robot: Robot) -> tuple[WalkParams, dict[str, float], f
     reach = _Reach(robot)
     d = max(reach.sole_spacing_at_zero(), (1.0 + FOOT_GAP_RATIO) * robot.foot_size[1])
     top = reach.highest(d)
-    params = WalkParams().replace(
+    params = _timing(WalkParams(), top).replace(
         foot_distance=d,
         trunk_height=DEFAULT_HEIGHT_RATIO * top,
-        foot_rise=DEFAULT_FOOT_RISE_RATIO * top,
+        foot_rise=min(DEFAULT_FOOT_RISE_RATIO * top, MAX_DEFAULT_FOOT_RISE),
         trunk_z_movement=0.0,
         trunk_x_offset=0.0,
         trunk_y_offset=0.0,
@@ -253,3 +286,21 @@ def derive_default_params(robot: Robot) -> tuple[WalkParams, dict[str, float], f
     names = robot.leg_joints["left"] + robot.leg_joints["right"]
     seed = {name: float(angle) for name, angle in zip(names, q, strict=True)}
     return params, seed, params.trunk_height
+
+
+def derive_robot(robot: Robot, overrides: dict[str, Any], path: Path, where: Path | None) -> Robot:
+    """An imported ``robot`` with its stance, defaults and search ranges from the kinematics; the
+    overrides (read from ``where``) have the last word. The last step of the URDF and MJCF
+    imports.
+
+    Raises:
+        RobotError: no stance is reachable, or the overrides are bad.
+    """
+    params, seed, standing = derive_default_params(robot)
+    params = override_default_params(params, overrides, where)
+    robot = replace(robot, default_params=params, ik_seed=seed, standing_trunk_height=standing)
+    own = override_search_space(derive_search_space(robot), overrides, where)
+    missing = [k for k in ROBOT_SEARCH_KEYS if k not in own]
+    if missing:
+        raise RobotError(f"{path}: no search range for {missing}")
+    return replace(robot, search_space=merge_search_space(own, where or path))
