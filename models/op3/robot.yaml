@@ -111,8 +111,8 @@ default_params:
   trunk_x_offset: -0.01
   trunk_y_offset: 0.0
   trunk_z_movement: 0.0
-  x_bias: -0.002                # [m per step]
-  y_speed_multiplier: 1.2
+  x_bias: -0.007                # [m per step]
+  y_speed_multiplier: 1.3
 
 search_space:           # robot-specific ranges [lo, hi] (reference section 3.1, op3 row)
   trunk_height: [0.15, 0.25]
