@@ -16,6 +16,7 @@ from __future__ import annotations
 from qwalk.evaluation.plausibility import Plausibility, plausibility
 from qwalk.evaluation.protocol import (
     DIRECTIONS,
+    PROTOCOL_VERSION,
     PROTOCOLS,
     EvaluationResult,
     ProtocolConfig,
@@ -51,6 +52,7 @@ __all__ = [
     "FLAT_START",
     "GAIN_GRIDS",
     "PROTOCOLS",
+    "PROTOCOL_VERSION",
     "PUSH_COMMAND",
     "PUSH_DIRECTIONS",
     "PUSH_DURATION",

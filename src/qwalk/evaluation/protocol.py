@@ -36,6 +36,7 @@ __all__ = [
     "DIRECTIONS",
     "FAST_STRIDE",
     "PROTOCOLS",
+    "PROTOCOL_VERSION",
     "SCALARIZATION_WEIGHTS",
     "EvaluationResult",
     "ProtocolConfig",
@@ -63,6 +64,11 @@ SCALARIZATION_WEIGHTS: dict[str, float] = {
 """The paper's f = f_f + f_b + 2 f_s + 0.2 f_t."""
 
 PROTOCOLS = ("paper", "fast")
+
+PROTOCOL_VERSION = 3
+"""The version of how a trial is scored; it changes whenever the scoring of a trial changes (a
+rule of a run, a fall, a ladder), so that a study never mixes trials scored two ways. 3: runs
+that skate or overdrive a servo are falls, and the fast ladder ends runs by their verdict."""
 
 FAST_STRIDE = 4
 """Increments per coarse step of the fast ladder: about half the paper's runs on a good walk (a

@@ -8,7 +8,8 @@ Modules, bottom-up (each imports only those before it): ``servos`` (the servo mo
 ``ServoSpec``, ``ServoModel`` and their build steps), ``build`` (the MjSpec build steps and
 their inputs), ``robot`` (the ``Robot`` type, search-space rules, the final check of every
 loader), ``derive`` (defaults and search ranges from the kinematics), ``urdf`` (the URDF import),
-``registry`` (the built-in robots, ``robot.yaml`` and :func:`load_robot`); ``sensors`` (the
+``registry`` (the built-in robots, ``robot.yaml`` and :func:`load_robot`), ``fingerprint``
+(:func:`model_hash`, what a study records of its robot); ``sensors`` (the
 plausibility sensors every model gets with its floor: foot contacts and leg actuator forces).
 """
 
@@ -22,6 +23,7 @@ from qwalk.robots.derive import (
     derive_search_space,
     stance_height_limit,
 )
+from qwalk.robots.fingerprint import model_hash
 from qwalk.robots.registry import list_robots, load_robot, models_dir
 from qwalk.robots.robot import COMMON_SEARCH_SPACE, ROBOT_SEARCH_KEYS, Robot
 from qwalk.robots.sensors import PlausibilitySensors, add_plausibility_sensors
@@ -50,6 +52,7 @@ __all__ = [
     "list_robots",
     "load_robot",
     "load_urdf_robot",
+    "model_hash",
     "models_dir",
     "stance_height_limit",
 ]
