@@ -1,5 +1,5 @@
-"""The one root of every error qwalk raises on purpose, and the warning of a robot it loads with
-defaults."""
+"""The one root of every error qwalk raises on purpose, and of the warnings it gives (a robot
+loaded with defaults, a study resumed without a version)."""
 
 from __future__ import annotations
 
@@ -16,6 +16,14 @@ class RobotError(QwalkError):
     """A robot cannot be found, loaded or understood (missing feet, legs, sites...)."""
 
 
-class RobotWarning(UserWarning):
+class QwalkWarning(UserWarning):
+    """A warning the CLI prints as one line."""
+
+
+class RobotWarning(QwalkWarning):
     """A robot loads, but with a default for a figure its file leaves out (the CLI prints it as
     one line)."""
+
+
+class StudyWarning(QwalkWarning):
+    """A study is resumed, but something about it is worth a line (it was unversioned)."""

@@ -4,22 +4,18 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import optuna
 import pytest
 import yaml
 
 from qwalk.cli.main import main
-from qwalk.evaluation import DIRECTIONS, scalarize
 from qwalk.gait import WalkParams
 from qwalk.optimize import (
     Summary,
     committed_baselines,
     guard,
-    trial_scalarized,
     velocity_table,
     write_baseline,
 )
-from qwalk.optimize.baseline import _candidates
 from qwalk.robots import load_robot
 
 pytestmark = pytest.mark.slow
@@ -81,14 +77,3 @@ def test_sampler_comparison_resumes_and_tabulates(tmp_path: Path) -> None:
     logs = sorted(path.name for path in tmp_path.glob("*.log"))
     assert logs == ["wolfgang-cmaes-2.log", "wolfgang-random-3.log"]
     assert compare_samplers("wolfgang", tmp_path, runs=runs, jobs=1) == table, "nothing re-run"
-
-
-def test_a_baseline_walks_every_way_even_where_a_lopsided_gait_scalarizes_higher() -> None:
-    study = optuna.create_study(directions=["maximize"] * 4)
-    lopsided, balanced = (0.0, 0.6, 0.5, 3.0), (0.3, 0.3, 0.2, 1.0)
-    for values in (lopsided, balanced, (0.1, 0.1, 0.1, 0.5)):
-        study.add_trial(optuna.trial.create_trial(values=list(values)))
-    speeds = [dict(zip(DIRECTIONS, values, strict=True)) for values in (lopsided, balanced)]
-    assert scalarize(speeds[0]) > scalarize(speeds[1])
-    chosen = _candidates(study.best_trials, trial_scalarized)
-    assert [tuple(trial.values) for trial in chosen] == [balanced]

@@ -22,7 +22,7 @@ from qwalk.optimize import (
     MOTPE_STARTUP_TRIALS,
     SAMPLERS,
     StudyConfig,
-    best_trial,
+    candidate_trials,
     create_study,
     make_sampler,
     open_storage,
@@ -94,7 +94,7 @@ def test_recipe_switches_from_multivariate_to_independent(tmp_path: Path) -> Non
     assert recipe._active(fresh) is recipe._multivariate
 
 
-def test_export_picks_the_highest_scalarization_and_loads_back(tmp_path: Path) -> None:
+def test_export_picks_a_candidate_of_the_rule_and_loads_back(tmp_path: Path) -> None:
     url = f"journal:///{tmp_path}/e.log"
     robot = load_robot("wolfgang")
     defaults = tmp_path / "defaults.yaml"
@@ -102,13 +102,11 @@ def test_export_picks_the_highest_scalarization_and_loads_back(tmp_path: Path) -
     args = ["optimize", "--robot", "wolfgang", "--storage", url, "--sampler", "random"]
     assert main([*args, "--trials", "3", "--enqueue", str(defaults)]) == 0
     study = _study("wolfgang-random", url)
-    best = max(study.best_trials, key=trial_scalarized)
-    assert best_trial(study).number == best.number
-    assert trial_scalarized(best) > 0.5, "the enqueued hand-tuned walk scores"
+    assert trial_scalarized(study.trials[0]) > 0.5, "the enqueued hand-tuned walk scores"
     out = tmp_path / "best.yaml"
     assert main(["export", "--study", "wolfgang-random", "--storage", url, "--out", str(out)]) == 0
     exported = WalkParams.from_yaml(out)
-    assert exported.to_dict() == best.user_attrs["walk_params"]
+    assert exported.to_dict() in [t.user_attrs["walk_params"] for t in candidate_trials(study)]
     bitbots = tmp_path / "bitbots.yaml"
     export = ["export", "--study", "wolfgang-random", "--storage", url, "--out", str(bitbots)]
     assert main([*export, "--format", "bitbots"]) == 0

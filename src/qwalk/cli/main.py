@@ -2,8 +2,8 @@
 :mod:`qwalk.cli.commands`, each a small unit that registers its own arguments and handler.
 
 Results go to stdout, logs and errors to stderr. A known error (bad input) is one line and exit
-status 2; ``--debug`` shows its traceback. A robot loaded with defaults (a ``RobotWarning``) is one
-line too, once per command.
+status 2; ``--debug`` shows its traceback. A warning of qwalk's own (``QwalkWarning``: a robot
+loaded with defaults, an unversioned study) is one line too, once per command.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from typing import TextIO
 
 from qwalk.cli.commands import benchmarks, studies, walking
 from qwalk.cli.options import EXIT_BAD_INPUT, EXIT_INTERRUPTED
-from qwalk.errors import QwalkError, RobotWarning
+from qwalk.errors import QwalkError, QwalkWarning
 
 COMMANDS = (
     walking.register_robots,
@@ -56,7 +56,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     debug = "--debug" in args_list
     try:
         with warnings.catch_warnings():
-            warnings.showwarning = _one_line_robot_warning(warnings.showwarning)
+            warnings.showwarning = _one_line_warning(warnings.showwarning)
             args = _build_parser().parse_args(args_list)
             run: Callable[[argparse.Namespace], int] = args.run
             return run(args)
@@ -70,9 +70,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_INTERRUPTED
 
 
-def _one_line_robot_warning(show: Callable[..., None]) -> Callable[..., None]:
-    """A ``warnings.showwarning`` that prints a RobotWarning like an error, as one line without
-    Python's source line; every other warning goes to ``show``."""
+def _one_line_warning(show: Callable[..., None]) -> Callable[..., None]:
+    """A ``warnings.showwarning`` that prints a QwalkWarning (a robot loaded with defaults, an
+    unversioned study) like an error, as one line without Python's source line; every other
+    warning goes to ``show``."""
 
     def show_warning(
         message: Warning | str,
@@ -82,7 +83,7 @@ def _one_line_robot_warning(show: Callable[..., None]) -> Callable[..., None]:
         file: TextIO | None = None,
         line: str | None = None,
     ) -> None:
-        if issubclass(category, RobotWarning):
+        if issubclass(category, QwalkWarning):
             print(f"qwalk: warning: {message}", file=sys.stderr)
             return
         show(message, category, filename, lineno, file, line)

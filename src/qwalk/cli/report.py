@@ -119,6 +119,11 @@ class ProgressDisplay:
         exc: BaseException | None,
         traceback: TracebackType | None,
     ) -> None:
+        if exc_type is KeyboardInterrupt:
+            # Ctrl-C ends in one line of qwalk's: a terminal's bar is cleared, and a log file
+            # gets no final bar (a quiet terminal would keep its cursor hidden).
+            self._progress.live.transient = True
+            self._progress.console.quiet = not self._progress.console.is_terminal
         self._progress.stop()
 
     def update(self, snapshot: StudyProgress) -> None:

@@ -18,21 +18,17 @@ from qwalk.errors import QwalkError
 from qwalk.evaluation import DIRECTIONS, evaluate, scalarize
 from qwalk.gait import WalkParams
 from qwalk.optimize.paper import TABLE2
+from qwalk.optimize.selection import select_best
 from qwalk.optimize.study import (
     StudyConfig,
-    best_trial,
     load_existing_study,
     run_to_budget,
     snapshot,
-    trial_params,
     trial_scalarized,
     wall_seconds,
 )
 from qwalk.robots import load_robot
 
-CANDIDATES = 10
-"""Pareto trials, best scalarized first, that a baseline re-evaluates under the paper's protocol:
-the study scored the fast ladder, the baseline is the best of these by the paper's."""
 GUARD_RATIO = 0.9
 """A direction fails the guard below this fraction of its recorded speed."""
 STUDIES = Path("studies")
@@ -69,22 +65,12 @@ class Summary:
 
 
 def write_baseline(robot_name: str, study_name: str, storage: str, out: Path) -> Summary:
-    """Write ``out``: the best of the top Pareto trials by the paper's protocol (among those that
-    walk in all four directions under it, if any do), its summary, the Pareto front as CSV and
-    the plots."""
+    """Write ``out``: the best trial by the selection rule (:mod:`qwalk.optimize.selection`),
+    its summary, the Pareto front as CSV and the plots."""
     robot = load_robot(robot_name)
     study = load_existing_study(study_name, storage)
-    candidates = _candidates(study.best_trials, trial_scalarized) or [best_trial(study)]
-    scored = []
-    for trial in candidates:
-        params = trial_params(trial, robot)
-        scored.append((evaluate(robot, params, protocol="paper"), trial, params))
-    # The same rule again on the evaluation: a candidate that walked every way in its study may
-    # not under today's model (a gait that skated forward before the contact held).
-    result, best, params = max(
-        scored,
-        key=lambda entry: (all(v > 0.0 for v in entry[0].max_speeds.values()), entry[0].scalarized),
-    )
+    pick = select_best(study, robot)
+    result, best, params = pick.result, pick.trial, pick.params
     out.mkdir(parents=True, exist_ok=True)
     params.to_yaml(out / "best.yaml")
     trials = study.get_trials(deepcopy=False)
@@ -111,18 +97,6 @@ def write_baseline(robot_name: str, study_name: str, storage: str, out: Path) ->
     _write_pareto_csv(study, out / "pareto.csv", trial_scalarized)
     _plot(study, out, trial_scalarized)
     return summary
-
-
-def _candidates(pareto: list, scalarized) -> list:  # type: ignore[type-arg, no-untyped-def]
-    """The `CANDIDATES` best Pareto trials by scalarization among those that walk every way.
-
-    The scalarization rewards a lopsided gait: a walk that cannot go forward at all but is fast
-    backwards and sideways can top it (on Wolfgang a study's best were such). A baseline is a
-    walk for a robot on a field, so it must walk in all four directions; only if no Pareto trial
-    does are all of them candidates.
-    """
-    walking = [trial for trial in pareto if all(value > 0.0 for value in trial.values)]
-    return sorted(walking or pareto, key=scalarized, reverse=True)[:CANDIDATES]
 
 
 def _write_pareto_csv(study, path: Path, scalarized) -> None:  # type: ignore[no-untyped-def]

@@ -33,6 +33,14 @@ from qwalk.evaluation import (
     scalarize,
 )
 from qwalk.gait import WalkParams
+from qwalk.optimize.integrity import (
+    StudyStamp,
+    check_stamp,
+    raise_on_repeated_failure,
+    recording_errors,
+    repeated_failure,
+)
+from qwalk.optimize.interrupt import answer_sigint_once, sigint_ignored, stop_workers
 from qwalk.optimize.storage import GRACE_PERIOD, HEARTBEAT_INTERVAL, open_storage
 from qwalk.robots import Robot, load_robot
 
@@ -74,6 +82,8 @@ class StudyConfig:
     grace_period: float = GRACE_PERIOD
     enqueue: tuple[WalkParams, ...] = ()
     """Known parameter sets to try first (the reference's --suggest), e.g. a hand-tuned walk."""
+    allow_mixed: bool = False
+    """Resume a study made with another protocol, protocol version or robot model (recorded)."""
 
     def __post_init__(self) -> None:
         if self.sampler not in SAMPLERS:
@@ -189,10 +199,16 @@ def create_study(config: StudyConfig, *, worker: int = 0) -> Study:
     if worker == 0:
         study.set_user_attr("robot", config.robot)
         study.set_user_attr("sampler", config.sampler)
-        study.set_user_attr("protocol", config.protocol)
         study.set_user_attr("seed", config.seed)
         if config.multi_objective:
             study.set_metric_names(list(DIRECTIONS))
+    return study
+
+
+def open_study(config: StudyConfig, robot: Robot) -> Study:
+    """The study of a config, checked against (or stamped with) its protocol and robot model."""
+    study = create_study(config)
+    check_stamp(study, StudyStamp.of(config.protocol, robot), allow_mixed=config.allow_mixed)
     return study
 
 
@@ -287,16 +303,32 @@ def _process_alive(pid: int) -> bool:
 def run_worker(config: StudyConfig, worker: int, n_trials: int) -> None:
     """One worker process: load the study and run its share of trials."""
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    robot = load_robot(config.robot, config.robot_config or None)
-    study = create_study(config, worker=worker)
-    objective = make_objective(robot, config)
+    try:
+        answer_sigint_once()
+        robot = load_robot(config.robot, config.robot_config or None)
+        study = create_study(config, worker=worker)
+        run_trials(study, make_objective(robot, config), n_trials)
+    except KeyboardInterrupt:
+        # Ctrl-C: Optuna failed the trial under way; the parent reports the interrupt once.
+        return
+
+
+def run_trials(study: Study, objective: Callable[[optuna.Trial], object], n_trials: int) -> None:
+    """Run ``n_trials`` trials of ``objective``: a failing trial is recorded and failed, and the
+    run stops early once the study's last trials all failed with the same exception."""
+    objective = recording_errors(objective)
     started = 0
+    stopped = False
 
     def count(study: Study, trial: FrozenTrial) -> None:
-        nonlocal started
+        nonlocal started, stopped
         started += 1
+        if trial.state == TrialState.FAIL and repeated_failure(study):
+            # Every further trial would fail the same way; the parent reports the exception.
+            stopped = True
+            study.stop()
 
-    while started < n_trials:
+    while started < n_trials and not stopped:
         try:
             # A crash inside one trial fails that trial only; the study and its trials go on.
             study.optimize(
@@ -360,7 +392,7 @@ def optimize(
     """Run ``config.trials`` more trials on the study with ``config.jobs`` worker processes."""
     # Fail fast on a bad robot before any worker starts.
     robot = load_robot(config.robot, config.robot_config or None)
-    study = create_study(config)
+    study = open_study(config, robot)
     fail_orphaned_trials(study)
     for params in config.enqueue:
         study.enqueue_trial(
@@ -375,17 +407,23 @@ def optimize(
         for i, share in enumerate(shares)
         if share
     ]
-    for process in workers:
-        process.start()
+    with sigint_ignored():
+        # The workers start with SIGINT ignored until they can answer it quietly.
+        for process in workers:
+            process.start()
     try:
         while any(process.is_alive() for process in workers):
             if on_progress:
                 on_progress(snapshot(study))
             time.sleep(1.0)
+    except KeyboardInterrupt:
+        stop_workers(workers)
+        raise
     finally:
         for process in workers:
             process.join()
-    fail_orphaned_trials(study)
+        fail_orphaned_trials(study)
+    raise_on_repeated_failure(study)
     final = snapshot(study)
     if on_progress:
         on_progress(final)
@@ -411,14 +449,6 @@ def wall_seconds(trials: list[FrozenTrial]) -> float:
     starts = [t.datetime_start for t in trials if t.datetime_start]
     ends = [t.datetime_complete for t in trials if t.datetime_complete]
     return (max(ends) - min(starts)).total_seconds() if ends else 0.0
-
-
-def best_trial(study: Study) -> FrozenTrial:
-    """The Pareto trial with the highest scalarization (the best trial for one objective)."""
-    candidates = study.best_trials if len(study.directions) > 1 else [study.best_trial]
-    if not candidates:
-        raise QwalkError(f"study {study.study_name!r} has no completed trial yet")
-    return max(candidates, key=trial_scalarized)
 
 
 def trial_params(trial: FrozenTrial, robot: Robot | None) -> WalkParams:

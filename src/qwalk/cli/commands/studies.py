@@ -30,6 +30,11 @@ def register_optimize(commands: options.Commands) -> None:
         metavar="YAML",
         help="a parameter file to try first, or 'default' for the robot's defaults (repeatable)",
     )
+    opt.add_argument(
+        "--allow-mixed",
+        action="store_true",
+        help="resume a study made with another protocol, protocol version or robot model",
+    )
     opt.add_argument("--recipe-multivariate", type=int, default=1000)
     opt.add_argument("--recipe-independent", type=int, default=500)
     opt.add_argument("--heartbeat-interval", type=float, default=10.0, help=argparse.SUPPRESS)
@@ -40,12 +45,11 @@ def register_optimize(commands: options.Commands) -> None:
 
 def _run_optimize(args: argparse.Namespace) -> int:
     from qwalk.cli.report import ProgressDisplay
-    from qwalk.optimize import create_study, optimize
+    from qwalk.optimize import open_study, optimize
 
     config = _study_config(args)
-    # Bad robots and storages are reported before the progress bar starts.
-    options.robot_of(args)
-    create_study(config)
+    # Bad robots, storages and a study made another way are reported before the progress bar.
+    open_study(config, options.robot_of(args))
     with ProgressDisplay(config) as display:
         outcome = optimize(config, on_progress=display.update)
     final = outcome.progress
@@ -92,6 +96,7 @@ def _study_config(args: argparse.Namespace):  # type: ignore[no-untyped-def]
         heartbeat_interval=args.heartbeat_interval,
         grace_period=args.grace_period,
         enqueue=tuple(_enqueued(args, path) for path in args.enqueue),
+        allow_mixed=args.allow_mixed,
     )
 
 
@@ -105,8 +110,13 @@ def _enqueued(args: argparse.Namespace, path: str):  # type: ignore[no-untyped-d
 
 
 def register_export(commands: options.Commands) -> None:
-    export = commands.add_parser("export", help="write the best trial of a study as parameters")
+    export = commands.add_parser(
+        "export",
+        help="write the best trial of a study as parameters: the best under the paper's ladder "
+        "among the top Pareto trials that walk in all four directions",
+    )
     options.add_robot(export)
+    export.add_argument("--trial", type=int, help="export this trial number instead")
     export.add_argument("--study", help="study name (default ROBOT-recipe)")
     export.add_argument("--storage", help="Optuna storage URL (default sqlite:///studies/ROBOT.db)")
     export.add_argument("--out", default="best.yaml")
@@ -116,20 +126,32 @@ def register_export(commands: options.Commands) -> None:
 
 def _run_export(args: argparse.Namespace) -> int:
     from qwalk.cli.export import write_bitbots_yaml
-    from qwalk.optimize import best_trial, load_existing_study, trial_params, trial_scalarized
+    from qwalk.optimize import (
+        chosen_trial,
+        load_existing_study,
+        select_best,
+        trial_params,
+        trial_scalarized,
+    )
     from qwalk.robots import load_robot
 
     storage = args.storage or f"sqlite:///studies/{Path(args.robot).stem}.db"
     study = load_existing_study(args.study or f"{Path(args.robot).stem}-recipe", storage)
-    trial = best_trial(study)
     robot = load_robot(study.user_attrs.get("robot", args.robot), args.robot_config)
-    params = trial_params(trial, robot)
+    if args.trial is None:
+        pick = select_best(study, robot)
+        trial, params = pick.trial, pick.params
+        score = f"f = {pick.result.scalarized:.3f} under the paper's protocol"
+    else:
+        trial = chosen_trial(study, args.trial)
+        params = trial_params(trial, robot)
+        score = f"f = {trial_scalarized(trial):.3f} in the study"
     out = Path(args.out)
     if args.format == "bitbots":
         write_bitbots_yaml(params, out)
     else:
         params.to_yaml(out)
-    print(f"wrote {out}: trial {trial.number}, f = {trial_scalarized(trial):.3f}")
+    print(f"wrote {out}: trial {trial.number}, {score}")
     return 0
 
 
@@ -188,10 +210,18 @@ def register_guard(commands: options.Commands) -> None:
 
 
 def _run_guard(args: argparse.Namespace) -> int:
+    from qwalk.errors import QwalkError
     from qwalk.optimize import GUARD_RATIO, committed_baselines, guard
 
+    root = Path(args.studies)
+    if not root.is_dir():
+        raise QwalkError(f"no studies folder {root}")
+    folders = committed_baselines(root)
+    if not folders:
+        # A guard that checks nothing must not pass: a moved folder would silence it.
+        raise QwalkError(f"no baselines in {root} (ROBOT/best.yaml with ROBOT/summary.yaml)")
     failed = 0
-    for folder in committed_baselines(Path(args.studies)):
+    for folder in folders:
         for result in guard(folder):
             verdict = "ok" if result.passed else "FAIL"
             failed += not result.passed

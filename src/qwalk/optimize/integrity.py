@@ -1,0 +1,183 @@
+"""What keeps a study one experiment: its stamp, and the stop on a trial that always fails.
+
+A study records the protocol, the protocol version and the robot model's hash it was made with
+(and the qwalk version), as study user attributes. Resuming it with another protocol, version or
+model would mix trials scored two ways in one Pareto front, so it is refused unless the run
+allows it (``--allow-mixed``), which the study then records. A study from before the stamp gets
+it recorded on its first resume, with a warning.
+
+A trial that raises is failed and the study goes on; but when the last
+:data:`FAIL_FAST_TRIALS` finished trials all raised the same exception, every further trial
+would too (a broken robot, a missing file), and the study stops with that error.
+"""
+
+from __future__ import annotations
+
+import importlib.metadata
+import warnings
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+
+import optuna
+from optuna.study import Study
+from optuna.trial import FrozenTrial, TrialState
+
+from qwalk.errors import QwalkError, StudyWarning
+from qwalk.evaluation import PROTOCOL_VERSION
+from qwalk.robots import Robot, model_hash
+
+__all__ = [
+    "ERROR_ATTR",
+    "ERROR_TYPE_ATTR",
+    "FAIL_FAST_TRIALS",
+    "MIXED_ATTR",
+    "MixedStudyError",
+    "RepeatedFailureError",
+    "StudyStamp",
+    "check_stamp",
+    "raise_on_repeated_failure",
+    "recording_errors",
+    "repeated_failure",
+]
+
+FAIL_FAST_TRIALS = 10
+"""Consecutive finished trials failing with the same exception after which a study stops."""
+ERROR_ATTR = "error"
+"""Trial user attribute: the exception a failed trial raised, "Type: message"."""
+ERROR_TYPE_ATTR = "error_type"
+"""Trial user attribute: the qualified type of that exception (what "the same" compares)."""
+MIXED_ATTR = "mixed"
+"""Study user attribute: the stamps of the runs that resumed it with ``--allow-mixed``."""
+COMPARED = ("protocol", "protocol_version", "model_hash")
+"""The stamp fields a resumed study must agree on; the qwalk version is only recorded."""
+
+
+class MixedStudyError(QwalkError):
+    """A study would be resumed with another protocol, protocol version or robot model."""
+
+
+class RepeatedFailureError(QwalkError):
+    """The last trials of a study all failed with the same exception."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class StudyStamp:
+    """What a study's trials are scored with."""
+
+    protocol: str
+    protocol_version: int
+    model_hash: str
+    qwalk_version: str
+
+    @classmethod
+    def of(cls, protocol: str, robot: Robot) -> StudyStamp:
+        return cls(
+            protocol=protocol,
+            protocol_version=PROTOCOL_VERSION,
+            model_hash=model_hash(robot),
+            qwalk_version=_qwalk_version(),
+        )
+
+    def differences(self, recorded: dict[str, object]) -> list[str]:
+        """One phrase per compared field that ``recorded`` holds with another value."""
+        ours = asdict(self)
+        return [
+            f"{name.replace('_', ' ')} {_short(recorded[name])} (this run: {_short(ours[name])})"
+            for name in COMPARED
+            if name in recorded and recorded[name] != ours[name]
+        ]
+
+
+def _qwalk_version() -> str:
+    try:
+        return importlib.metadata.version("qwalk")
+    except importlib.metadata.PackageNotFoundError:
+        return "unknown"
+
+
+def _short(value: object) -> str:
+    # A model hash in a message: 12 hex digits tell two models apart as well as 64.
+    text = str(value)
+    return text[:12] if len(text) == 64 else text
+
+
+def check_stamp(study: Study, stamp: StudyStamp, *, allow_mixed: bool = False) -> None:
+    """Refuse to resume ``study`` with another stamp, or record this run's stamp on it.
+
+    Raises:
+        MixedStudyError: the study was made with another protocol, protocol version or model
+            (one line naming what differs), and ``allow_mixed`` is off.
+    """
+    recorded = study.user_attrs
+    differences = stamp.differences(recorded)
+    if differences and not allow_mixed:
+        raise MixedStudyError(
+            f"study {study.study_name!r} was made with {', '.join(differences)}: resume it with "
+            "--allow-mixed to mix them, or choose another --study"
+        )
+    if differences:
+        mixed = list(recorded.get(MIXED_ATTR, []))
+        if asdict(stamp) not in mixed:
+            study.set_user_attr(MIXED_ATTR, [*mixed, asdict(stamp)])
+        return
+    if "protocol_version" not in recorded and study.trials:
+        warnings.warn(
+            f"study {study.study_name!r} was unversioned (made before studies recorded their "
+            f"protocol version and model hash); recording protocol {stamp.protocol} "
+            f"v{stamp.protocol_version}, model {_short(stamp.model_hash)} from now on",
+            StudyWarning,
+            stacklevel=2,
+        )
+    for name, value in asdict(stamp).items():
+        if name not in recorded:
+            study.set_user_attr(name, value)
+
+
+def recording_errors(
+    objective: Callable[[optuna.Trial], object],
+) -> Callable[[optuna.Trial], object]:
+    """``objective`` that records the exception of a failing trial on it before re-raising it
+    (Optuna fails the trial but keeps no trace of why)."""
+
+    def recorded(trial: optuna.Trial) -> object:
+        try:
+            return objective(trial)
+        except Exception as error:
+            message = str(error).splitlines()[0] if str(error) else ""
+            trial.set_user_attr(ERROR_TYPE_ATTR, _qualified(type(error)))
+            trial.set_user_attr(ERROR_ATTR, f"{type(error).__name__}: {message}"[:300])
+            raise
+
+    return recorded
+
+
+def _qualified(kind: type) -> str:
+    return f"{kind.__module__}.{kind.__qualname__}"
+
+
+def repeated_failure(study: Study) -> str:
+    """The exception that the last :data:`FAIL_FAST_TRIALS` finished trials all raised; "" if
+    they did not (trials failed without an exception, killed or stale ones, break the run)."""
+    finished = study.get_trials(
+        deepcopy=False, states=(TrialState.COMPLETE, TrialState.FAIL, TrialState.PRUNED)
+    )
+    last = sorted(finished, key=lambda trial: trial.number)[-FAIL_FAST_TRIALS:]
+    if len(last) < FAIL_FAST_TRIALS or not all(_raised(trial) for trial in last):
+        return ""
+    if len({trial.user_attrs[ERROR_TYPE_ATTR] for trial in last}) > 1:
+        return ""
+    return str(last[-1].user_attrs.get(ERROR_ATTR, last[-1].user_attrs[ERROR_TYPE_ATTR]))
+
+
+def _raised(trial: FrozenTrial) -> bool:
+    return trial.state == TrialState.FAIL and ERROR_TYPE_ATTR in trial.user_attrs
+
+
+def raise_on_repeated_failure(study: Study) -> None:
+    """Raises RepeatedFailureError if the study's last trials all failed the same way."""
+    failure = repeated_failure(study)
+    if failure:
+        raise RepeatedFailureError(
+            f"study {study.study_name!r} stopped: its last {FAIL_FAST_TRIALS} trials failed "
+            f"with the same exception, {failure} (the failed trials are stored)"
+        )

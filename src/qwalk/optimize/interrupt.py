@@ -1,0 +1,76 @@
+"""Ctrl-C of a study run with worker processes: one line from the parent, nothing from a worker.
+
+A terminal's Ctrl-C reaches every process of its group. The workers start with SIGINT ignored, so
+that a Ctrl-C while a worker's interpreter starts prints nothing; then each takes the first
+SIGINT as a KeyboardInterrupt. Optuna fails the trial under way in the storage (the storage's
+locks are released as the exception unwinds, which a SIGTERM would not do: a journal file's lock
+would stay taken), and the worker ends quietly, its Optuna log silenced from then on. The parent
+forwards the interrupt to its workers, waits for them, fails what is still RUNNING and reports.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+import signal
+import threading
+from collections.abc import Iterator
+from multiprocessing.process import BaseProcess
+from types import FrameType
+
+__all__ = ["WORKER_STOP_SECONDS", "answer_sigint_once", "sigint_ignored", "stop_workers"]
+
+WORKER_STOP_SECONDS = 30.0
+"""Seconds an interrupted worker gets to fail its trial and end before it is terminated."""
+
+
+class _State:
+    interrupted = False
+
+
+def sigint_ignored() -> contextlib.AbstractContextManager[None]:
+    """Ignore SIGINT inside the block (in the main thread; elsewhere signals are not ours)."""
+    if threading.current_thread() is not threading.main_thread():
+        return contextlib.nullcontext()
+    return _ignoring()
+
+
+@contextlib.contextmanager
+def _ignoring() -> Iterator[None]:
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def answer_sigint_once() -> None:
+    """In a worker process: the first SIGINT raises KeyboardInterrupt, and from then on further
+    ones are ignored and Optuna logs nothing (its "trial failed" lines would carry a traceback)."""
+    signal.signal(signal.SIGINT, _interrupt_once)
+    for handler in logging.getLogger("optuna").handlers:
+        handler.addFilter(_until_interrupted)
+
+
+def _interrupt_once(signum: int, frame: FrameType | None) -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _State.interrupted = True
+    raise KeyboardInterrupt
+
+
+def _until_interrupted(record: logging.LogRecord) -> bool:
+    return not _State.interrupted
+
+
+def stop_workers(workers: list[BaseProcess]) -> None:
+    """Pass an interrupt on to the workers (a Ctrl-C reached them already; a ``kill -INT`` of
+    this process did not), and terminate those that do not end in time."""
+    with sigint_ignored():
+        for process in workers:
+            if process.is_alive() and process.pid:
+                os.kill(process.pid, signal.SIGINT)
+        for process in workers:
+            process.join(WORKER_STOP_SECONDS)
+            if process.is_alive():
+                process.terminate()

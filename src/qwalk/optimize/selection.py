@@ -1,0 +1,98 @@
+"""The one rule that picks "the best trial" of a study for a user (``export``, ``baseline``).
+
+The best scalarization rewards a lopsided gait: a walk that cannot go forward at all but is fast
+backwards and sideways can top it (on Wolfgang a study's best were such). A walk for a robot on a
+field must walk in all four directions, and a study scored with the fast ladder is re-scored
+with the paper's. So: the :data:`CANDIDATES` best Pareto trials by scalarization among those
+that walk every way (all of them if none does), re-evaluated under the paper's ladder, and of
+those the best that still walks every way (by the paper's scalarization).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from optuna.study import Study
+from optuna.trial import FrozenTrial, TrialState
+
+from qwalk.errors import QwalkError
+from qwalk.evaluation import DIRECTIONS, EvaluationResult, evaluate
+from qwalk.gait import WalkParams
+from qwalk.optimize.study import N_OBJECTIVES, trial_params, trial_scalarized
+from qwalk.robots import Robot
+
+__all__ = [
+    "CANDIDATES",
+    "Selection",
+    "candidate_trials",
+    "chosen_trial",
+    "select_best",
+    "trial_speeds",
+]
+
+CANDIDATES = 10
+"""Pareto trials, best scalarized first, that the rule re-evaluates under the paper's protocol:
+the study scored the fast ladder, the pick is the best of these by the paper's."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class Selection:
+    """The picked trial, its full parameters and its evaluation under the paper's protocol."""
+
+    trial: FrozenTrial
+    params: WalkParams
+    result: EvaluationResult
+
+
+def trial_speeds(trial: FrozenTrial) -> dict[str, float]:
+    """A trial's four max speeds: its values in a multi-objective study, else the stored ones."""
+    if len(trial.values or ()) == N_OBJECTIVES:
+        return dict(zip(DIRECTIONS, trial.values, strict=True))
+    return {name: float(trial.user_attrs.get(f"{name}_max_speed", 0.0)) for name in DIRECTIONS}
+
+
+def _walks_every_way(speeds: dict[str, float]) -> bool:
+    return all(speed > 0.0 for speed in speeds.values())
+
+
+def candidate_trials(study: Study, limit: int = CANDIDATES) -> list[FrozenTrial]:
+    """The ``limit`` best Pareto trials by scalarization among those that walk every way (all
+    Pareto trials if none does); a single-objective study ranks all its completed trials."""
+    if len(study.directions) > 1:
+        pool = study.best_trials
+    else:
+        pool = study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))
+    if not pool:
+        raise QwalkError(f"study {study.study_name!r} has no completed trial yet")
+    walking = [trial for trial in pool if _walks_every_way(trial_speeds(trial))]
+    return sorted(walking or pool, key=trial_scalarized, reverse=True)[:limit]
+
+
+def select_best(study: Study, robot: Robot, limit: int = CANDIDATES) -> Selection:
+    """The best of :func:`candidate_trials` under the paper's protocol (see the module)."""
+    scored = []
+    for trial in candidate_trials(study, limit):
+        params = trial_params(trial, robot)
+        result = evaluate(robot, params, protocol="paper")
+        scored.append(Selection(trial=trial, params=params, result=result))
+    # The same rule again on the evaluation: a candidate that walked every way in its study may
+    # not under today's model (a gait that skated forward before the contact held).
+    return max(
+        scored,
+        key=lambda pick: (_walks_every_way(pick.result.max_speeds), pick.result.scalarized),
+    )
+
+
+def chosen_trial(study: Study, number: int) -> FrozenTrial:
+    """Trial ``number`` of the study, which must be complete (``export --trial``)."""
+    trials = study.get_trials(deepcopy=False)
+    if not 0 <= number < len(trials):
+        raise QwalkError(
+            f"study {study.study_name!r} has no trial {number} (trials 0 to {len(trials) - 1})"
+        )
+    trial = trials[number]
+    if trial.state != TrialState.COMPLETE:
+        raise QwalkError(
+            f"trial {number} of study {study.study_name!r} is {trial.state.name}, not COMPLETE"
+        )
+    return trial
