@@ -24,6 +24,7 @@ from qwalk.optimize import (
     StudyConfig,
     candidate_trials,
     create_study,
+    fail_orphaned_trials,
     make_sampler,
     open_storage,
     trial_scalarized,
@@ -181,9 +182,18 @@ def test_a_trial_failed_as_stale_by_another_worker_does_not_end_its_worker(
     defaults = tmp_path / "defaults.yaml"
     load_robot("wolfgang").default_params.to_yaml(defaults)
     args = ["optimize", "--robot", "wolfgang", "--storage", url, "--sampler", "random"]
-    args += ["--trials", "8", "--jobs", "2", "--enqueue", str(defaults)]
+    args += ["--trials", "24", "--jobs", "2", "--enqueue", str(defaults)]
     assert main([*args, "--heartbeat-interval", "60", "--grace-period", "1"]) == 0
     trials = _study("wolfgang-random", url).trials
-    assert len(trials) >= 8
+    assert len(trials) >= 24
     assert any(t.state == TrialState.FAIL for t in trials), "no trial went stale"
     assert not [t for t in trials if t.state == TrialState.RUNNING]
+
+
+def test_a_running_trial_no_worker_claimed_is_failed_once_old(tmp_path: Path) -> None:
+    # Optuna created the trial, then a storage error kept the objective from starting.
+    study = optuna.create_study(storage=open_storage(f"journal:///{tmp_path}/u.log"))
+    unclaimed = study.ask()
+    assert fail_orphaned_trials(study) == [], "a fresh trial may still be claimed"
+    assert fail_orphaned_trials(study, unclaimed_seconds=0.0) == [unclaimed.number]
+    assert study.trials[unclaimed.number].state == TrialState.FAIL

@@ -50,25 +50,27 @@ from qwalk.optimize.study import (
     MULTI_OBJECTIVE_SAMPLERS,
     SAMPLERS,
     SINGLE_OBJECTIVE_SAMPLERS,
-    OptimizeResult,
     Progress,
     RecipeSampler,
     StudyConfig,
     create_study,
-    fail_orphaned_trials,
     load_existing_study,
     make_objective,
     make_sampler,
     open_study,
-    optimize,
-    run_to_budget,
-    run_trials,
-    run_worker,
     snapshot,
     suggest_params,
     trial_params,
     trial_scalarized,
     wall_seconds,
+)
+from qwalk.optimize.workers import (
+    OptimizeResult,
+    fail_orphaned_trials,
+    optimize,
+    run_to_budget,
+    run_trials,
+    run_worker,
 )
 
 __all__ = [

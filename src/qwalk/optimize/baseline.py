@@ -22,11 +22,11 @@ from qwalk.optimize.selection import select_best
 from qwalk.optimize.study import (
     StudyConfig,
     load_existing_study,
-    run_to_budget,
     snapshot,
     trial_scalarized,
     wall_seconds,
 )
+from qwalk.optimize.workers import run_to_budget
 from qwalk.robots import load_robot
 
 GUARD_RATIO = 0.9

@@ -15,7 +15,8 @@ from qwalk.errors import QwalkError
 from qwalk.gait import WalkEngine, WalkParams
 from qwalk.optimize.agreement import fast_against_paper
 from qwalk.optimize.baseline import STUDIES, Summary
-from qwalk.optimize.study import StudyConfig, run_to_budget, snapshot
+from qwalk.optimize.study import StudyConfig, snapshot
+from qwalk.optimize.workers import run_to_budget
 
 if TYPE_CHECKING:
     from optuna.trial import FrozenTrial

@@ -9,13 +9,11 @@ machine, PostgreSQL across machines.
 from __future__ import annotations
 
 import logging
-import multiprocessing
 import os
 import socket
-import time
 import warnings
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 import optuna
@@ -36,13 +34,9 @@ from qwalk.gait import WalkParams
 from qwalk.optimize.integrity import (
     StudyStamp,
     check_stamp,
-    raise_on_repeated_failure,
-    recording_errors,
-    repeated_failure,
 )
-from qwalk.optimize.interrupt import answer_sigint_once, sigint_ignored, stop_workers
 from qwalk.optimize.storage import GRACE_PERIOD, HEARTBEAT_INTERVAL, open_storage
-from qwalk.robots import Robot, load_robot
+from qwalk.robots import Robot
 
 N_OBJECTIVES = len(DIRECTIONS)
 MOTPE_STARTUP_TRIALS = 11 * N_OBJECTIVES - 1
@@ -274,75 +268,6 @@ def _rounded(figures: Plausibility | None) -> dict[str, float] | None:
     }
 
 
-def fail_orphaned_trials(study: Study) -> list[int]:
-    """Fail RUNNING trials whose worker process on this host no longer exists.
-
-    This covers storages without heartbeats (journal files) and saves an RDB study from waiting out
-    the grace period after a local kill -9. Returns the failed trial numbers.
-    """
-    host = socket.gethostname()
-    failed = []
-    for trial in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,)):
-        worker_host, _, pid = str(trial.user_attrs.get(WORKER_ATTR, "")).partition(":")
-        orphaned = worker_host == host and pid.isdigit() and not _process_alive(int(pid))
-        if orphaned and study._storage.set_trial_state_values(trial._trial_id, TrialState.FAIL):
-            failed.append(trial.number)
-    return failed
-
-
-def _process_alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
-
-
-def run_worker(config: StudyConfig, worker: int, n_trials: int) -> None:
-    """One worker process: load the study and run its share of trials."""
-    optuna.logging.set_verbosity(optuna.logging.WARNING)
-    try:
-        answer_sigint_once()
-        robot = load_robot(config.robot, config.robot_config or None)
-        study = create_study(config, worker=worker)
-        run_trials(study, make_objective(robot, config), n_trials)
-    except KeyboardInterrupt:
-        # Ctrl-C: Optuna failed the trial under way; the parent reports the interrupt once.
-        return
-
-
-def run_trials(study: Study, objective: Callable[[optuna.Trial], object], n_trials: int) -> None:
-    """Run ``n_trials`` trials of ``objective``: a failing trial is recorded and failed, and the
-    run stops early once the study's last trials all failed with the same exception."""
-    objective = recording_errors(objective)
-    started = 0
-    stopped = False
-
-    def count(study: Study, trial: FrozenTrial) -> None:
-        nonlocal started, stopped
-        started += 1
-        if trial.state == TrialState.FAIL and repeated_failure(study):
-            # Every further trial would fail the same way; the parent reports the exception.
-            stopped = True
-            study.stop()
-
-    while started < n_trials and not stopped:
-        try:
-            # A crash inside one trial fails that trial only; the study and its trials go on.
-            study.optimize(
-                objective, n_trials=n_trials - started, catch=(Exception,), callbacks=[count]
-            )
-        except ValueError as error:
-            # Another worker failed this trial as stale (its heartbeat lapsed on a busy machine)
-            # before its result arrived: Optuna refuses to tell it. The stored FAIL stands; the
-            # worker goes on with its next trial instead of dying with its share unfinished.
-            if "Cannot tell a" not in str(error):
-                raise
-            started += 1
-
-
 @dataclass(frozen=True, kw_only=True)
 class Progress:
     """A snapshot of a study for the progress bar."""
@@ -377,71 +302,6 @@ def trial_scalarized(trial: FrozenTrial) -> float:
     if len(trial.values or ()) == N_OBJECTIVES:
         return scalarize(dict(zip(DIRECTIONS, trial.values, strict=True)))
     return float(trial.values[0]) if trial.values else 0.0
-
-
-@dataclass(frozen=True, kw_only=True)
-class OptimizeResult:
-    progress: Progress
-    lost_workers: int
-    """Worker processes that ended abnormally (killed, crashed); their trials are failed."""
-
-
-def optimize(
-    config: StudyConfig, *, on_progress: Callable[[Progress], None] | None = None
-) -> OptimizeResult:
-    """Run ``config.trials`` more trials on the study with ``config.jobs`` worker processes."""
-    # Fail fast on a bad robot before any worker starts.
-    robot = load_robot(config.robot, config.robot_config or None)
-    study = open_study(config, robot)
-    fail_orphaned_trials(study)
-    for params in config.enqueue:
-        study.enqueue_trial(
-            {name: getattr(params, name) for name in robot.search_space}, skip_if_exists=True
-        )
-    shares = [
-        config.trials // config.jobs + (i < config.trials % config.jobs) for i in range(config.jobs)
-    ]
-    context = multiprocessing.get_context("spawn")
-    workers = [
-        context.Process(target=run_worker, args=(config, i, share), daemon=False)
-        for i, share in enumerate(shares)
-        if share
-    ]
-    with sigint_ignored():
-        # The workers start with SIGINT ignored until they can answer it quietly.
-        for process in workers:
-            process.start()
-    try:
-        while any(process.is_alive() for process in workers):
-            if on_progress:
-                on_progress(snapshot(study))
-            time.sleep(1.0)
-    except KeyboardInterrupt:
-        stop_workers(workers)
-        raise
-    finally:
-        for process in workers:
-            process.join()
-        fail_orphaned_trials(study)
-    raise_on_repeated_failure(study)
-    final = snapshot(study)
-    if on_progress:
-        on_progress(final)
-    return OptimizeResult(
-        progress=final, lost_workers=sum(process.exitcode != 0 for process in workers)
-    )
-
-
-def run_to_budget(config: StudyConfig) -> Study:
-    """Run the study of ``config`` until it holds ``config.trials`` finished trials; return it.
-
-    A study that already holds its budget is only read, so an interrupted run resumes where it
-    stopped.
-    """
-    done = snapshot(create_study(config)).finished
-    if done < config.trials:
-        optimize(replace(config, trials=config.trials - done))
-    return create_study(config)
 
 
 def wall_seconds(trials: list[FrozenTrial]) -> float:
