@@ -2,19 +2,19 @@ robot: wolfgang
 study: wolfgang-recipe
 storage: journal:///studies/wolfgang/recipe.log
 sampler: recipe
-trials_complete: 1500
-trials_failed: 0
-wall_hours: 0.9376337247222222
-best_trial: 1420
+trials_complete: 1501
+trials_failed: 40
+wall_hours: 0.7893589619444444
+best_trial: 1139
 max_speeds:
-  forward: 0.3913
-  backward: 0.3961
-  sideward: 0.2
-  turn: 2.3881
+  forward: 0.451
+  backward: 0.3604
+  sideward: 0.155
+  turn: 2.0122
 best_commands:
   forward: 0.4
   backward: 0.25
-  sideward: 0.15
-  turn: 2.25
-scalarized: 1.6651
+  sideward: 0.125
+  turn: 2.0
+scalarized: 1.5238
 note: ''

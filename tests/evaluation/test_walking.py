@@ -10,6 +10,7 @@ import pytest
 
 from qwalk.control import WalkController
 from qwalk.envs import QuinticWalkEnv
+from qwalk.errors import QwalkError
 from qwalk.evaluation import run_walk
 from qwalk.robots import load_robot
 
@@ -150,3 +151,13 @@ def _angle(rotation: np.ndarray, target: np.ndarray) -> float:
     """[rad] Angle of the rotation between two rotation matrices."""
     cos = (np.trace(rotation.T @ target) - 1.0) / 2.0
     return math.acos(max(-1.0, min(1.0, cos)))
+
+
+def test_a_ramped_walk_starts_from_standstill_and_reaches_the_command() -> None:
+    ramped = run_walk("wolfgang", None, (0.2, 0.0, 0.0), 4.0, ramp=2.0)
+    held = run_walk("wolfgang", None, (0.2, 0.0, 0.0), 4.0)
+    assert not ramped.fell and not held.fell
+    # Over the ramp it covers half the command's distance, then walks as the held command does.
+    assert 0.5 * held.displacement[0] < ramped.displacement[0] < 0.9 * held.displacement[0]
+    with pytest.raises(QwalkError, match="ramp must not be negative"):
+        run_walk("wolfgang", None, (0.2, 0.0, 0.0), 1.0, ramp=-1.0)

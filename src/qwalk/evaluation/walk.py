@@ -13,6 +13,8 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any, NamedTuple
 
+import numpy as np
+
 from qwalk.control import StabilizerConfig, WalkController
 from qwalk.envs.quintic_walk import QuinticWalkEnv
 from qwalk.errors import QwalkError
@@ -113,6 +115,7 @@ def run_walk(
     video: str | Path | None = None,
     seed: int = 0,
     stabilizer: StabilizerConfig | None = None,
+    ramp: float = 0.0,
 ) -> WalkReport:
     """Walk ``robot`` with ``params`` at command ``cmd`` for ``seconds`` in ``QuinticWalkEnv``.
 
@@ -124,12 +127,16 @@ def run_walk(
         video: Where to write an MP4 of the walk (needs the ``video`` extra, imageio-ffmpeg).
         seed: Seed of the reset noise.
         stabilizer: Closed-loop stabilization of the controller (None: open loop).
+        ramp: Seconds over which the command rises linearly from standstill to ``cmd``, as a
+            walk on a field starts (0: the full command from the first tick).
 
     Raises:
         QwalkError: ``seconds`` is not positive, or a video was asked for without imageio.
     """
     if seconds <= 0:
         raise QwalkError(f"seconds must be positive, got {seconds}")
+    if ramp < 0:
+        raise QwalkError(f"ramp must not be negative, got {ramp}")
     robot = robot if isinstance(robot, Robot) else load_robot(robot)
     params = robot.default_params if params is None else params
     writer = _video_writer(video) if video is not None else None
@@ -137,7 +144,8 @@ def run_walk(
     controller = WalkController(robot, params, control_dt=env.dt, stabilizer=stabilizer)
     try:
         obs, start = env.reset(seed=seed, options={"command": cmd, "params": params})
-        walked = _walk(env, controller, obs, start, round(seconds / env.dt), writer)
+        ramp_ticks = round(ramp / env.dt)
+        walked = _walk(env, controller, obs, start, round(seconds / env.dt), writer, ramp_ticks)
     finally:
         env.close()
         if writer is not None:
@@ -202,11 +210,14 @@ def _walk(
     info: dict[str, Any],
     n_ticks: int,
     writer: Any,
+    ramp_ticks: int = 0,
 ) -> _Walked:
-    """Up to ``n_ticks`` ticks from observation ``obs`` and info ``info``, ended by a fall.
+    """Up to ``n_ticks`` ticks from observation ``obs`` and info ``info``, ended by a fall; the
+    command of ``obs`` rises linearly over the first ``ramp_ticks``.
 
     Renders a frame to ``writer`` (if not None) every round(1 / (VIDEO_FPS dt)) ticks.
     """
+    command = np.asarray(obs["command"], dtype=float)
     frame_every = max(1, round(1.0 / (VIDEO_FPS * env.dt)))
     yaw_total, last_yaw = 0.0, info["base_rpy"][2]
     rows = RunRows(PlausibilitySensors.from_model(env.model), env.dt)
@@ -214,6 +225,8 @@ def _walk(
     ticks, fell = 0, False
     while ticks < n_ticks and not fell:
         ticks += 1
+        if ticks <= ramp_ticks:
+            obs = {**obs, "command": command * (ticks / ramp_ticks)}
         action = controller.act(obs)
         start = time.perf_counter()
         obs, _, fell, _, info = env.step(action)

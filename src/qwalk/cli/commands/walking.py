@@ -117,6 +117,13 @@ def register_walk(commands: options.Commands) -> None:
     walk.add_argument("--seconds", type=float, default=10.0)
     walk.add_argument("--video", help="write an MP4 of the walk here")
     walk.add_argument("--seed", type=int, default=0)
+    walk.add_argument(
+        "--ramp",
+        type=float,
+        default=0.0,
+        metavar="SECONDS",
+        help="raise the command linearly from standstill over this long (default 0)",
+    )
     options.add_stabilizer(walk)
     options.add_json(walk)
     walk.set_defaults(run=_run_walk)
@@ -134,6 +141,7 @@ def _run_walk(args: argparse.Namespace) -> int:
         video=args.video,
         seed=args.seed,
         stabilizer=options.stabilizer(args),
+        ramp=args.ramp,
     )
     if args.json:
         print(json.dumps(report.to_dict(), indent=2))
