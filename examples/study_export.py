@@ -13,7 +13,7 @@ import tempfile
 from pathlib import Path
 
 import qwalk
-from qwalk.optimize import StudyConfig, best_trial, create_study, optimize, trial_params
+from qwalk.optimize import StudyConfig, create_study, optimize, select_best
 
 
 def main() -> None:
@@ -36,11 +36,13 @@ def main() -> None:
         )
         # Worker processes (config.jobs, 1 here) evaluate trials and share the study through SQLite.
         progress = optimize(config).progress
-        trial = best_trial(create_study(config))  # the Pareto trial with the best scalarization
-        trial_params(trial, robot).to_yaml(args.out)
+        # The rule of `qwalk export`: the best under the paper's ladder of the top Pareto trials
+        # that walk in all four directions.
+        best = select_best(create_study(config), robot)
+        best.params.to_yaml(args.out)
 
     print(f"{progress.complete} trials, best f = {progress.best_scalarized:.3f}")
-    print(f"wrote {args.out}: trial {trial.number}")
+    print(f"wrote {args.out}: trial {best.trial.number}")
 
 
 if __name__ == "__main__":
