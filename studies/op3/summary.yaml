@@ -2,19 +2,19 @@ robot: op3
 study: op3-recipe
 storage: journal:///studies/op3/recipe.log
 sampler: recipe
-trials_complete: 790
+trials_complete: 1500
 trials_failed: 0
-wall_hours: 0.5660192855555556
-best_trial: 784
+wall_hours: 0.7133223880555555
+best_trial: 1250
 max_speeds:
-  forward: 0.3742
-  backward: 0.2747
-  sideward: 0.1769
-  turn: 3.4125
+  forward: 0.1816
+  backward: 0.1376
+  sideward: 0.124
+  turn: 2.1524
 best_commands:
-  forward: 0.35
-  backward: 0.2
-  sideward: 0.15
-  turn: 3.0
-scalarized: 1.6851
+  forward: 0.2
+  backward: 0.1
+  sideward: 0.1
+  turn: 2.0
+scalarized: 0.9977
 note: ''
