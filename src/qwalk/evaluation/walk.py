@@ -150,7 +150,20 @@ def run_walk(
         env.close()
         if writer is not None:
             writer.close()
-    sim_time = walked.ticks * env.dt
+    return _report(robot, cmd, seconds, env.dt, start, walked, video)
+
+
+def _report(
+    robot: Robot,
+    cmd: tuple[float, float, float],
+    seconds: float,
+    dt: float,
+    start: dict[str, Any],
+    walked: _Walked,
+    video: str | Path | None,
+) -> WalkReport:
+    """The report of a walk from its start info and what :func:`_walk` left."""
+    sim_time = walked.ticks * dt
     dx, dy = (walked.info["base_pos"] - start["base_pos"])[:2]
     cos_yaw, sin_yaw = math.cos(start["base_rpy"][2]), math.sin(start["base_rpy"][2])
     forward, left = cos_yaw * dx + sin_yaw * dy, -sin_yaw * dx + cos_yaw * dy
