@@ -67,8 +67,9 @@ class Shortcuts:
     early_skating_margin: float = 1.5
     plan_air_steps: bool = True
     """Re-initialise with the air steps planned and simulated in one rollout per cycle instead of
-    tick by tick through ``env.step`` (the same targets within the IK's tolerance, a quarter of
-    the cost; a fall costs a re-initialisation, and most runs of a strict trial are falls)."""
+    tick by tick through ``env.step`` (the same targets within the IK's tolerance; 16 ms against
+    27 ms for Wolfgang: a fall costs a re-initialisation, and most runs of a strict trial are
+    falls)."""
 
 
 NO_SHORTCUTS = Shortcuts(
