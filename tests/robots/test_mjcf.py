@@ -190,3 +190,10 @@ def test_optimize_runs_on_the_derived_search_space(tmp_path: Path) -> None:
          "--storage", f"journal:///{tmp_path}/s.log", "--study", "g1-test"]
     )  # fmt: skip
     assert code == 0
+
+
+def test_g1_defaults_lie_inside_its_derived_search_space(g1: Robot) -> None:
+    # The ranges are rounded inwards to 0.1 mm (each end stays reachable); the G1's default trunk
+    # height sits at the bottom of its range.
+    for name, (low, high) in g1.search_space.items():
+        assert low - 1e-4 <= getattr(g1.default_params, name) <= high + 1e-4, name

@@ -17,7 +17,8 @@ trunk_height        [max(lowest h where the stance and a lift of the lowest foot
                     reachable, MIN_TRUNK_HEIGHT_RATIO * H), H]
 foot_distance       [foot width (the feet side by side), the widest reachable stance at the
                     default trunk height, at most the q = 0 sole spacing + 2 H tan(MAX_LEG_SPREAD)]
-foot_rise           [MIN_FOOT_RISE_RATIO * H, the highest reachable lift of either foot with the
+foot_rise           [MIN_FOOT_RISE_RATIO * H (at most MAX_DEFAULT_FOOT_RISE), the highest reachable
+                    lift of either foot with the
                     trunk at H minus that lowest rise (near the top of its range)]
 trunk_x_offset      ± half the foot length (the centre of mass stays over the sole), as far as
                     reachable at the default trunk height
@@ -195,7 +196,8 @@ def derive_search_space(robot: Robot) -> dict[str, tuple[float, float]]:
     top = reach.highest(d)
     if not reach.stance(h0, d):
         h0 = top * DEFAULT_HEIGHT_RATIO
-    rise_lo = MIN_FOOT_RISE_RATIO * top
+    # Capped like the default foot rise, so that a tall robot's default lies inside its range.
+    rise_lo = min(MIN_FOOT_RISE_RATIO * top, MAX_DEFAULT_FOOT_RISE)
     low = _bisect(lambda h: reach.stance(h, d, rise=rise_lo), min(h0, top), 0.0)
     height = (max(low, MIN_TRUNK_HEIGHT_RATIO * top), top)
     lifted = top - rise_lo  # straight legs converge slowly: stand a minimal rise lower
