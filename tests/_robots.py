@@ -3,10 +3,14 @@
 from __future__ import annotations
 
 import importlib.util
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import pytest
 
+from qwalk.control import WalkController
+from qwalk.envs import QuinticWalkEnv
 from qwalk.gait import WalkParams
 from qwalk.robots import Robot
 
@@ -48,3 +52,28 @@ def opt_2022_gait(robot: Robot) -> WalkParams:
     in double support, and the stabilizer's gains do not suit it yet)."""
     opt_2022 = {name: getattr(WalkParams(), name) for name in OPT_2022_SWAY}
     return robot.default_params.replace(**opt_2022)
+
+
+@dataclass(frozen=True)
+class Stood:
+    """What :func:`stand_idle` leaves: the env (still open), the controller, the last observation,
+    and the infos of the reset and of the last tick."""
+
+    env: QuinticWalkEnv
+    controller: WalkController
+    obs: dict[str, Any]
+    start: dict[str, Any]
+    info: dict[str, Any]
+
+
+def stand_idle(robot: Robot, seconds: float) -> Stood:
+    """``robot`` on the grass for ``seconds`` with its walk stopped; fails at the first fall."""
+    env = QuinticWalkEnv(robot)
+    controller = WalkController(robot, control_dt=env.dt)
+    controller.stop = True
+    obs, info = env.reset(seed=0)
+    start = info
+    for _ in range(round(seconds / env.dt)):
+        obs, _, fell, _, info = env.step(controller.act(obs))
+        assert not fell
+    return Stood(env, controller, obs, start, info)

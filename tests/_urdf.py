@@ -11,8 +11,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from qwalk.control import WalkController
-from qwalk.envs import QuinticWalkEnv
+from _robots import stand_idle
 from qwalk.evaluation import run_walk
 from qwalk.robots import Robot
 
@@ -154,18 +153,11 @@ def foot_stl(folder: Path) -> str:
 def assert_stands_and_walks(robot: Robot) -> None:
     """``robot`` stands STAND_SECONDS on its feet (drifting less than STAND_DRIFT, its weight on
     the pressure sensors) and walks WALK_COMMAND for WALK_SECONDS, at least MIN_FORWARD ahead."""
-    env = QuinticWalkEnv(robot)
-    controller = WalkController(robot, control_dt=env.dt)
-    controller.stop = True
-    obs, info = env.reset(seed=0)
-    start = info["base_pos"]
-    for _ in range(round(STAND_SECONDS / env.dt)):
-        obs, _, fell, _, info = env.step(controller.act(obs))
-        assert not fell
-    assert np.linalg.norm(info["base_pos"] - start) < STAND_DRIFT
-    weight = float(env.model.body_subtreemass[1]) * 9.81
-    assert obs["foot_pressure"].sum() == pytest.approx(weight, rel=0.1)
-    env.close()
+    stood = stand_idle(robot, STAND_SECONDS)
+    stood.env.close()
+    assert np.linalg.norm(stood.info["base_pos"] - stood.start["base_pos"]) < STAND_DRIFT
+    weight = float(stood.env.model.body_subtreemass[1]) * 9.81
+    assert stood.obs["foot_pressure"].sum() == pytest.approx(weight, rel=0.1)
 
     report = run_walk(robot, None, WALK_COMMAND, WALK_SECONDS)
     assert not report.fell

@@ -11,7 +11,7 @@ import pytest
 from _robots import opt_2022_gait
 from qwalk.control import StabilizerConfig
 from qwalk.evaluation import ProtocolConfig, plausibility, run_walk
-from qwalk.evaluation.protocol import measure_run
+from qwalk.evaluation.protocol import RunRecord, measure_run
 from qwalk.evaluation.runner import TrialRunner
 from qwalk.gait import WalkParams
 from qwalk.robots import load_robot
@@ -39,6 +39,19 @@ def _trial(
     trial = TrialRunner(WOLFGANG, params, config, 0, stabilizer)
     trial.reinitialise()
     return trial
+
+
+def _forward_run(
+    stabilizer: StabilizerConfig | None = None,
+    config: ProtocolConfig | None = None,
+    params: WalkParams | None = None,
+) -> RunRecord:
+    """One protocol run forward at 0.2 m/s of a fresh :func:`_trial`."""
+    trial = _trial(stabilizer, config, params)
+    try:
+        return measure_run(trial, "forward", 0.2)
+    finally:
+        trial.close()
 
 
 def test_the_sensors_come_after_the_models_own_and_find_the_limits() -> None:
@@ -139,11 +152,7 @@ def test_a_walk_on_ice_is_scored_as_a_fall_for_skating() -> None:
 
 
 def test_the_default_walk_on_the_grass_is_not_skating() -> None:
-    trial = _trial()
-    try:
-        record = measure_run(trial, "forward", 0.2)
-    finally:
-        trial.close()
+    record = _forward_run()
     assert not record.fell, record.reason
     assert record.plausibility is not None
     assert record.plausibility.seconds == pytest.approx(ProtocolConfig().ramp_seconds)
@@ -153,11 +162,7 @@ def test_feet_that_slide_in_double_support_are_skating_too() -> None:
     # The default walk slides a few cm/s in double support (feet that push each other); with the
     # double-support limit below that, the same run is skating for that reason alone.
     strict = ProtocolConfig(skating_slip_double=0.005)
-    trial = _trial(config=strict)
-    try:
-        record = measure_run(trial, "forward", 0.2)
-    finally:
-        trial.close()
+    record = _forward_run(config=strict)
     assert record.plausibility is not None
     assert record.plausibility.slip_single <= strict.skating_slip_single
     assert record.fell and record.reason.startswith("skating: double-support slip")
@@ -166,11 +171,7 @@ def test_feet_that_slide_in_double_support_are_skating_too() -> None:
 def test_the_closed_loop_records_the_same_figures() -> None:
     # The stabilizer's gains were set on the Opt-2022 gait; on the current default's wider sway
     # its feet slide 0.066 m/s in double support at 0.2 m/s, so it runs on the gait it was set on.
-    trial = _trial(StabilizerConfig(), params=opt_2022_gait(WOLFGANG))
-    try:
-        record = measure_run(trial, "forward", 0.2)
-    finally:
-        trial.close()
+    record = _forward_run(StabilizerConfig(), params=opt_2022_gait(WOLFGANG))
     figures = record.plausibility
     assert not record.fell and figures is not None
     assert figures.seconds == pytest.approx(ProtocolConfig().ramp_seconds)
@@ -182,11 +183,7 @@ def test_a_walk_beyond_its_servos_rated_speed_is_overdriving() -> None:
     # The default walk at 0.2 m/s keeps its joints under 0.95 of their rating; with the limit at
     # half the rating the same run cannot count.
     strict = ProtocolConfig(overdrive_ratio=0.5)
-    trial = _trial(config=strict)
-    try:
-        record = measure_run(trial, "forward", 0.2)
-    finally:
-        trial.close()
+    record = _forward_run(config=strict)
     assert record.plausibility is not None
     assert 0.5 < record.plausibility.peak_speed_ratio < ProtocolConfig().overdrive_ratio
     assert record.fell and record.reason.startswith("overdriving")

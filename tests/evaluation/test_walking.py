@@ -8,8 +8,8 @@ import mujoco
 import numpy as np
 import pytest
 
+from _robots import stand_idle
 from qwalk.control import WalkController
-from qwalk.envs import QuinticWalkEnv
 from qwalk.errors import QwalkError
 from qwalk.evaluation import run_walk
 from qwalk.robots import load_robot
@@ -53,19 +53,13 @@ def test_op3_speed_scale() -> None:
 
 @pytest.mark.parametrize("robot_name", ROBOTS)
 def test_stands_on_grass_with_the_walk_idle(robot_name: str) -> None:
-    robot = load_robot(robot_name)
-    env = QuinticWalkEnv(robot)
-    controller = WalkController(robot, control_dt=env.dt)
-    controller.stop = True
-    obs, info = env.reset(seed=0)
-    start = info["base_pos"]
-    for _ in range(round(STAND_SECONDS / env.dt)):
-        obs, _, terminated, _, info = env.step(controller.act(obs))
-        assert not terminated
+    stood = stand_idle(load_robot(robot_name), STAND_SECONDS)
+    stood.env.close()
+    start, info = stood.start["base_pos"], stood.info
     assert info["sim_time"] == pytest.approx(STAND_SECONDS)
     assert np.linalg.norm(info["base_pos"][:2] - start[:2]) < STAND_DRIFT_LIMIT
     assert info["base_pos"][2] == pytest.approx(start[2], abs=STAND_DRIFT_LIMIT)
-    assert controller.last_output.state.name == "IDLE"
+    assert stood.controller.last_output.state.name == "IDLE"
 
 
 @pytest.mark.parametrize("walk", WALKS)
