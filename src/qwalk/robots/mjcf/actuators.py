@@ -31,9 +31,9 @@ import numpy as np
 
 from qwalk.errors import RobotError
 from qwalk.robots.overrides import per_joint
-from qwalk.robots.servos import ServoModel, ServoSpec
+from qwalk.robots.servos import ServoModel
 from qwalk.robots.urdf.limits import DEFAULT_EFFORT_PER_WEIGHT, DEFAULT_RANGE, DEFAULT_VELOCITY
-from qwalk.robots.urdf.spec import ARMATURE_PER_TORQUE, SERVO_SATURATION_ERROR, URDF_SUPPLY_VOLTAGE
+from qwalk.robots.urdf.spec import ARMATURE_PER_TORQUE, SERVO_SATURATION_ERROR, per_joint_servos
 
 __all__ = ["MotorServo", "Servo", "convert_motors", "servo_model", "servos"]
 
@@ -169,22 +169,10 @@ def convert_motors(spec: mujoco.MjSpec, motors: tuple[MotorServo, ...]) -> None:
 
 def servo_model(name: str, found: dict[str, Servo]) -> ServoModel:
     """The servo model of an imported MJCF: one type per actuated joint, named like it."""
-    try:
-        types = {
-            joint: ServoSpec(
-                name=joint,
-                stall_torque=servo.stall_torque,
-                no_load_speed=servo.no_load_speed,
-                voltage=URDF_SUPPLY_VOLTAGE,
-                source=servo.source,
-            )
+    return per_joint_servos(
+        name,
+        {
+            joint: (servo.stall_torque, servo.no_load_speed, servo.source)
             for joint, servo in found.items()
-        }
-    except RobotError as error:
-        raise RobotError(f"robot {name!r}: {error}") from None
-    return ServoModel(
-        robot=name,
-        supply_voltage=URDF_SUPPLY_VOLTAGE,
-        types=types,
-        joints={joint: joint for joint in types},
+        },
     )

@@ -45,6 +45,7 @@ __all__ = [
     "Joint",
     "build_spec",
     "describe",
+    "per_joint_servos",
     "servo_joints",
     "servo_model",
 ]
@@ -171,17 +172,30 @@ def servo_joints(
 def servo_model(name: str, joints: dict[str, Joint]) -> ServoModel:
     """The servo model of an imported robot: one servo type per actuated (not mimic) joint, named
     like it, with the URDF limits (stall torque ``effort``, no-load speed ``velocity``)."""
-    try:
-        types = {
-            joint.name: ServoSpec(
-                name=joint.name,
-                stall_torque=joint.effort,
-                no_load_speed=joint.velocity,
-                voltage=URDF_SUPPLY_VOLTAGE,
-                source="URDF <limit effort velocity>",
-            )
+    return per_joint_servos(
+        name,
+        {
+            joint.name: (joint.effort, joint.velocity, "URDF <limit effort velocity>")
             for joint in joints.values()
             if joint.mimic is None
+        },
+    )
+
+
+def per_joint_servos(name: str, figures: dict[str, tuple[float, float, str]]) -> ServoModel:
+    """One servo type per joint, named like it, at :data:`URDF_SUPPLY_VOLTAGE`: the servo model
+    of an imported URDF or MJCF, from each joint's (stall torque [N m], no-load speed [rad/s],
+    source)."""
+    try:
+        types = {
+            joint: ServoSpec(
+                name=joint,
+                stall_torque=torque,
+                no_load_speed=speed,
+                voltage=URDF_SUPPLY_VOLTAGE,
+                source=source,
+            )
+            for joint, (torque, speed, source) in figures.items()
         }
     except RobotError as error:
         raise RobotError(f"robot {name!r}: {error}") from None
