@@ -149,6 +149,13 @@ class ProtocolConfig:
         slip above ``slip_margin`` times a skating limit, or a leg joint beyond its rated speed.
         The standing test is judged for slip only: its fastest joints are those of the drop onto
         the grass, which no servo drives."""
+        if reason := self.skating(figures, slip_margin=slip_margin):
+            return reason
+        return "" if standing else self.overdriving(figures)
+
+    def skating(self, figures: Plausibility, *, slip_margin: float = 1.0) -> str:
+        """Why feet that slip above ``slip_margin`` times a skating limit are skating ("" if
+        they are not); a support phase under :data:`MIN_JUDGED_SHARE` of the ticks is not judged."""
         single_share = 1.0 - figures.double_share - figures.flight_share
         if (
             single_share >= MIN_JUDGED_SHARE
@@ -160,12 +167,16 @@ class ProtocolConfig:
             and figures.slip_double > slip_margin * self.skating_slip_double
         ):
             return _slip_reason("double", figures.slip_double, self.skating_slip_double)
-        if not standing and figures.peak_speed_ratio > self.overdrive_ratio:
-            return (
-                f"overdriving: leg joint at {figures.peak_speed_ratio:.2f} x its rated speed, "
-                f"above {self.overdrive_ratio:g}"
-            )
         return ""
+
+    def overdriving(self, figures: Plausibility) -> str:
+        """Why a leg joint beyond the overdrive limit overdrives its servo ("" if none does)."""
+        if figures.peak_speed_ratio <= self.overdrive_ratio:
+            return ""
+        return (
+            f"overdriving: leg joint at {figures.peak_speed_ratio:.2f} x its rated speed, "
+            f"above {self.overdrive_ratio:g}"
+        )
 
 
 def _slip_reason(support: str, slip: float, limit: float) -> str:
@@ -327,8 +338,8 @@ class TrialRunner:
         figures = self._rows.figures()
         if figures is None:
             return ""
-        if shortcuts.end_overdriven and figures.peak_speed_ratio > config.overdrive_ratio:
-            return config.verdict(figures, slip_margin=float("inf"))
+        if shortcuts.end_overdriven and (reason := config.overdriving(figures)):
+            return reason
         if at_end and shortcuts.end_skating_at_ramp_end:
             return config.verdict(figures)
         if betting:

@@ -83,8 +83,8 @@ def fast_against_paper(
     seed = int(study.user_attrs.get("seed", 0))  # studies before the attribute used seed 0
     sets = [trial_params(trial, None) for trial in chosen]
     with multiprocessing.get_context("spawn").Pool(jobs) as pool:
-        paper = pool.starmap(_speeds, [(robot, params, seed, "paper") for params in sets])
-        uncut = pool.starmap(_speeds, [(robot, params, seed, "uncut") for params in sets])
+        paper = pool.starmap(_speeds, [(robot, p, seed, "paper", None) for p in sets])
+        uncut = pool.starmap(_speeds, [(robot, p, seed, "fast", UNCUT) for p in sets])
     fast = [_stored_speeds(trial) for trial in chosen]
     increments = ProtocolConfig().increments
     agree = [
@@ -110,11 +110,9 @@ def _mean(values: list[float]) -> float:
 
 
 def _speeds(
-    robot: str, params: WalkParams, seed: int, ladder: str
+    robot: str, params: WalkParams, seed: int, protocol: str, config: ProtocolConfig | None
 ) -> tuple[dict[str, float], float, float]:
-    """(max speeds, simulated seconds, wall seconds) under the paper's ladder or, for "uncut",
-    the fast ladder without its shortcuts."""
-    protocol, config = ("paper", None) if ladder == "paper" else ("fast", UNCUT)
+    """(max speeds, simulated seconds, wall seconds) of one parameter set under a protocol."""
     result = evaluate(robot, params, protocol=protocol, seed=seed, config=config)
     return result.max_speeds, result.sim_seconds, result.wall_seconds
 

@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from qwalk.errors import QwalkError
+from qwalk.evaluation import DIRECTIONS
 from qwalk.gait import WalkEngine, WalkParams
 from qwalk.optimize.agreement import fast_against_paper
 from qwalk.optimize.baseline import STUDIES, Summary
@@ -203,7 +204,7 @@ def sim_breakdown(trials: list[FrozenTrial]) -> dict[str, float]:
     seconds = dict.fromkeys(RUN_KINDS, 0.0)
     for trial in trials:
         ran = 0.0
-        for name in ("forward", "backward", "sideward", "turn"):
+        for name in DIRECTIONS:
             runs = trial.user_attrs.get(f"{name}_runs") or []
             for run in runs:
                 seconds[_run_kind(run)] += run.get("seconds", 0.0)

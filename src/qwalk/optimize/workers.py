@@ -131,17 +131,14 @@ def run_trials(
             study.optimize(
                 objective, n_trials=n_trials - started, catch=(Exception,), callbacks=[count]
             )
-        except ValueError as error:
-            # Another worker failed this trial as stale (its heartbeat lapsed on a busy machine)
-            # before its result arrived: Optuna refuses to tell it. The stored FAIL stands; the
-            # worker goes on with its next trial instead of dying with its share unfinished.
+        except Exception as error:
+            # "Cannot tell a FAIL trial": another worker failed this trial as stale (its
+            # heartbeat lapsed on a busy machine) before its result arrived. The stored FAIL
+            # stands; the worker goes on with its next trial instead of dying with its share
+            # unfinished. Any other error here is the storage's own.
             if "Cannot tell a" not in str(error):
                 storage_errors = _storage_error(error, storage_errors, reopen)
                 study = reopen()  # type: ignore[misc]
-            started += 1
-        except Exception as error:
-            storage_errors = _storage_error(error, storage_errors, reopen)
-            study = reopen()  # type: ignore[misc]
             started += 1
 
 
