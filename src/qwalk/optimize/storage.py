@@ -13,6 +13,7 @@ from urllib.parse import urlparse
 import sqlalchemy.exc
 from optuna.storages import BaseStorage, JournalStorage, RDBStorage
 from optuna.storages.journal import JournalFileBackend
+from sqlalchemy import Engine, event
 
 from qwalk.errors import QwalkError
 
@@ -62,6 +63,28 @@ def open_storage(
     return _open_rdb(url, heartbeat_interval=heartbeat_interval, grace_period=grace_period)
 
 
+def _serialize_sqlite(engine: Engine) -> None:
+    """Make every transaction on ``engine`` take SQLite's write lock when it begins.
+
+    Python's sqlite3 module opens a transaction only at the first INSERT/UPDATE, so Optuna's
+    read-check-write steps run their read outside it: two workers could both see an enqueued
+    trial WAITING and both take it (one then fails to tell it, "Trial#0 has already finished",
+    and the study ends a trial short), or both judge the same trial stale. ``BEGIN IMMEDIATE``
+    serializes those steps, as ``SELECT ... FOR UPDATE`` does on PostgreSQL; reads wait for a
+    writer too, which costs nothing measurable at a few storage calls per trial.
+    """
+
+    @event.listens_for(engine, "connect")
+    def _no_implicit_transactions(dbapi_connection: object, _record: object) -> None:
+        dbapi_connection.isolation_level = None  # type: ignore[attr-defined]
+
+    @event.listens_for(engine, "begin")
+    def _begin_immediate(connection: sqlalchemy.Connection) -> None:
+        connection.exec_driver_sql("BEGIN IMMEDIATE")
+
+    engine.dispose()  # connections opened while Optuna set up its schema lack the hook
+
+
 def _open_rdb(url: str, *, heartbeat_interval: float, grace_period: float) -> RDBStorage:
     """Open an RDB storage, retrying while another worker is creating the same tables."""
     engine_kwargs: dict[str, object] = {"pool_pre_ping": True}
@@ -69,12 +92,15 @@ def _open_rdb(url: str, *, heartbeat_interval: float, grace_period: float) -> RD
         engine_kwargs["connect_args"] = {"timeout": SQLITE_LOCK_TIMEOUT}
     for attempt in range(1, STORAGE_ATTEMPTS + 1):
         try:
-            return RDBStorage(
+            storage = RDBStorage(
                 url,
                 heartbeat_interval=int(heartbeat_interval),
                 grace_period=int(grace_period),
                 engine_kwargs=engine_kwargs,
             )
+            if url.startswith("sqlite"):
+                _serialize_sqlite(storage.engine)
+            return storage
         except ImportError as error:
             raise QwalkError(f"storage {url!r} needs a database driver: {error}") from error
         except (sqlalchemy.exc.IntegrityError, sqlalchemy.exc.ProgrammingError) as error:
