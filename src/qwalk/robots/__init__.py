@@ -24,6 +24,7 @@ from qwalk.robots.derive import (
     stance_height_limit,
 )
 from qwalk.robots.fingerprint import model_hash
+from qwalk.robots.mjcf import load_mjcf_robot
 from qwalk.robots.registry import list_robots, load_robot, models_dir
 from qwalk.robots.robot import COMMON_SEARCH_SPACE, ROBOT_SEARCH_KEYS, Robot
 from qwalk.robots.sensors import PlausibilitySensors, add_plausibility_sensors
@@ -50,6 +51,7 @@ __all__ = [
     "derive_search_space",
     "fill_control_history",
     "list_robots",
+    "load_mjcf_robot",
     "load_robot",
     "load_urdf_robot",
     "model_hash",

@@ -84,6 +84,9 @@ def load_robot(name_or_path: str | Path, config: str | Path | None = None) -> Ro
             the format of the URDF override file (:mod:`qwalk.robots.overrides`); it replaces
             the one beside a URDF. Nothing need be written next to the model.
 
+    An MJCF file with a ``robot.yaml`` beside it is read by that file; to see what detection
+    alone makes of it, call :func:`qwalk.robots.load_mjcf_robot` on the file instead.
+
     Raises:
         RobotError: Unknown name (the message lists the built-in robots), unsupported file, bad
             ``robot.yaml`` or config, a config for a robot described by a ``robot.yaml``,

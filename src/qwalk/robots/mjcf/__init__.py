@@ -13,10 +13,15 @@ config. In the model's standing pose (keyframe ``stand`` or ``home``, else ``qpo
   :data:`~qwalk.robots.urdf.legs.GROUND_TOLERANCE`), each at the end of at least
   :data:`~qwalk.robots.stance.MIN_LEG_JOINTS` hinge joints from the trunk; the one at +y of the
   trunk is the left leg;
-- a sole site goes at the bottom centre of the box around the foot's collision geoms (a box,
-  meshes or several spheres), in the frame of its largest box (else of the foot body) with its
-  axes snapped to the world's (:mod:`qwalk.robots.stance`); the IMU is a site of the trunk whose
-  name contains ``imu``, else a new one at the trunk origin;
+- a leg of five joints (the Unitree H1: no ankle roll) is refused in one line naming the joint
+  it lacks (:data:`~qwalk.robots.stance.FULL_LEG_JOINTS`);
+- the sole is the bottom of the box around the foot's collision geoms (a box, meshes or several
+  spheres), in the frame of its largest box (else of the foot body) with its axes snapped to the
+  world's (:mod:`qwalk.robots.stance`); the foot's own site whose name contains ``sole`` is the
+  sole site if it lies on that bottom face, z up and x forward
+  (:data:`~.detect.SOLE_SITE_TOLERANCE`, :data:`~.detect.SOLE_SITE_TILT`), else a new site goes
+  at the bottom centre; the IMU is a site of the trunk whose name contains ``imu``, else a new
+  one at the trunk origin;
 - position actuators are kept, torque motors become position servos, and every actuated joint gets
   the servo model (stall torque, no-load speed) by the rules of :mod:`.actuators`;
 - default walk parameters and search ranges are derived from the kinematics

@@ -16,10 +16,12 @@ from qwalk.errors import RobotError
 from qwalk.geometry import SIDES, quat_from_matrix
 from qwalk.robots.build import SiteSpec, colliding
 from qwalk.robots.stance import MIN_LEG_JOINTS, bent_knee_seed, sole_box, sole_rotation
-from qwalk.robots.urdf.legs import GROUND_TOLERANCE
+from qwalk.robots.urdf.legs import GROUND_TOLERANCE, SOLE_SITES
 
 __all__ = [
     "COLLISION_GROUP",
+    "SOLE_SITE_TILT",
+    "SOLE_SITE_TOLERANCE",
     "STAND_KEYS",
     "Foot",
     "enable_collisions",
@@ -37,6 +39,11 @@ STAND_KEYS = ("stand", "home")
 COLLISION_GROUP = 3
 """Geom group of the collision geoms in a model whose geoms collide only through contact pairs
 (the MuJoCo Menagerie's convention, e.g. Apptronik Apollo)."""
+SOLE_SITE_TOLERANCE = 0.002
+"""[m] How far the model's own sole site may lie off the sole plane (and outside its outline)."""
+SOLE_SITE_TILT = np.radians(5.0)
+"""[rad] How far the model's own sole site's z may tilt from up (x from forward) in the
+standing pose."""
 _HINGE_OR_SLIDE = (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))
 
 
@@ -196,12 +203,16 @@ def _sided(
 
 
 def sole_sites(
-    model: mujoco.MjModel, data: mujoco.MjData, feet: dict[str, Foot], names: dict[str, str]
-) -> tuple[list[SiteSpec], tuple[float, float]]:
-    """A sole site per foot at the bottom centre of the box around its collision geoms, in the
-    frame of its largest box geom (else of the body) snapped to the world axes; the mean
-    (length, width) [m] of the soles."""
-    sites, sizes = [], []
+    model: mujoco.MjModel, data: mujoco.MjData, feet: dict[str, Foot]
+) -> tuple[dict[str, str], list[SiteSpec], tuple[float, float]]:
+    """The sole site of each foot, the sites to add for them, and the mean (length, width) [m]
+    of the soles.
+
+    A sole is the bottom of the box around the foot's collision geoms, in the frame of its
+    largest box geom (else of the body) snapped to the world axes. The model's own sole site is
+    kept (:func:`_own_sole`); else a new site goes at the bottom centre of that box.
+    """
+    names, sites, sizes = {}, [], []
     for side, foot in feet.items():
         body_rot = data.xmat[foot.body].reshape(3, 3)
         body_pos = data.xpos[foot.body]
@@ -215,6 +226,12 @@ def sole_sites(
         rotation = sole_rotation(frame, body_rot)
         centre, half = sole_box(points, rotation)
         bottom = centre - rotation[:, 2] * half[2]
+        sizes.append((2.0 * half[0], 2.0 * half[1]))
+        own = _own_sole(model, data, foot, rotation, bottom, half)
+        if own is not None:
+            names[side] = own
+            continue
+        names[side] = unique_name(model, mujoco.mjtObj.mjOBJ_SITE, SOLE_SITES[side])
         sites.append(
             SiteSpec(
                 name=names[side],
@@ -223,8 +240,37 @@ def sole_sites(
                 quat=tuple(float(v) for v in quat_from_matrix(rotation)),
             )
         )
-        sizes.append((2.0 * half[0], 2.0 * half[1]))
-    return sites, (float(np.mean([s[0] for s in sizes])), float(np.mean([s[1] for s in sizes])))
+    length, width = (float(np.mean([size[i] for size in sizes])) for i in range(2))
+    return names, sites, (length, width)
+
+
+def _own_sole(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    foot: Foot,
+    rotation: np.ndarray,
+    bottom: np.ndarray,
+    half: np.ndarray,
+) -> str | None:
+    """The foot body's own site whose name contains ``sole``, if it is a sole frame: on the
+    sole plane and inside its outline (within SOLE_SITE_TOLERANCE) and z up, x forward (within
+    SOLE_SITE_TILT) in the standing pose. The sole box is ``rotation`` (3, 3) in the body
+    frame, its bottom centre ``bottom`` (3,) [m] and half extents ``half`` (3,) [m].
+
+    The model's author placed it (the built-in robots: under the ankle, where the URDF's sole
+    frame is, up to 13 mm from the box centre), so it wins over the box centre."""
+    for site in range(model.nsite):
+        if model.site_bodyid[site] != foot.body or "sole" not in model.site(site).name.lower():
+            continue
+        local = rotation.T @ (model.site_pos[site] - bottom)
+        axes = data.site_xmat[site].reshape(3, 3)
+        if (
+            abs(local[2]) <= SOLE_SITE_TOLERANCE
+            and np.all(np.abs(local[:2]) <= half[:2] + SOLE_SITE_TOLERANCE)
+            and min(axes[2, 2], axes[0, 0]) >= np.cos(SOLE_SITE_TILT)
+        ):
+            return model.site(site).name
+    return None
 
 
 def imu_site(model: mujoco.MjModel, trunk: int, named: str | None) -> tuple[str, SiteSpec | None]:
@@ -244,8 +290,15 @@ def unique_name(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str) -> str:
     return name if mujoco.mj_name2id(model, kind, name) < 0 else f"qwalk_{name}"
 
 
-def leg_seed(model: mujoco.MjModel, data: mujoco.MjData, feet: dict[str, Foot]) -> dict[str, float]:
-    """The bent-knee IK seed of both legs (their axes in the standing pose), left first."""
+def leg_seed(
+    path: Path, model: mujoco.MjModel, data: mujoco.MjData, feet: dict[str, Foot]
+) -> dict[str, float]:
+    """The bent-knee IK seed of both legs (their axes in the standing pose), left first.
+
+    Raises:
+        RobotError: a leg without three pitch joints or of fewer than six joints
+            (:func:`~qwalk.robots.stance.bent_knee_seed`), the message led by ``path``.
+    """
     seed = {}
     for foot in feet.values():
         axes, ranges = [], {}
@@ -254,5 +307,8 @@ def leg_seed(model: mujoco.MjModel, data: mujoco.MjData, feet: dict[str, Foot]) 
             axes.append((name, data.xaxis[joint].copy()))
             if model.jnt_limited[joint]:
                 ranges[name] = (float(model.jnt_range[joint, 0]), float(model.jnt_range[joint, 1]))
-        seed.update(bent_knee_seed(axes, ranges))
+        try:
+            seed.update(bent_knee_seed(axes, ranges))
+        except RobotError as error:
+            raise RobotError(f"{path}: {error}") from None
     return seed

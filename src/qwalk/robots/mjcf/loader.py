@@ -32,11 +32,9 @@ from qwalk.robots.mjcf.detect import (
     named_feet,
     sole_sites,
     stand_qpos,
-    unique_name,
 )
 from qwalk.robots.overrides import override_arm_pose, read_overrides
 from qwalk.robots.robot import Robot, finalize_robot
-from qwalk.robots.urdf.legs import SOLE_SITES
 
 __all__ = ["load_mjcf_robot", "prepared_spec"]
 
@@ -94,8 +92,7 @@ def load_mjcf_robot(path: str | Path, config: str | Path | None = None) -> Robot
     model_name, model, data = _standing(path)
     trunk = find_trunk(path, model, overrides.get("trunk"))
     feet = _feet(path, model, data, trunk, overrides, where)
-    names = {s: unique_name(model, mujoco.mjtObj.mjOBJ_SITE, SOLE_SITES[s]) for s in SIDES}
-    sites, foot_size = sole_sites(model, data, feet, names)
+    names, sites, foot_size = sole_sites(model, data, feet)
     imu, added = imu_site(model, trunk, overrides.get("imu"))
     found, motors = servos(path, model, overrides, where)
     leg_joints = {side: feet[side].joints for side in SIDES}
@@ -116,7 +113,7 @@ def load_mjcf_robot(path: str | Path, config: str | Path | None = None) -> Robot
         foot_size=foot_size,
         standing_trunk_height=float(data.xpos[trunk, 2] - ground),
         arm_pose=override_arm_pose(_arm_pose(model, data, leg_joints), overrides, where),
-        ik_seed=leg_seed(model, data, feet),
+        ik_seed=leg_seed(path, model, data, feet),
         default_params=WalkParams(),
         search_space={},
         model_source=ModelSource(

@@ -21,10 +21,12 @@ The URDF is parsed with `yourdfpy` and turned into a MuJoCo model with :class:`m
 
 The legs are found at q = 0: the feet are the leaf links lowest above the ground (within
 :data:`GROUND_TOLERANCE`), each at the end of a chain of at least :data:`MIN_LEG_JOINTS` moving
-joints from the trunk; the one at +y is the left leg. The sole site is put at the centre of the
-bottom face of the foot's box, x forward and z up; the IMU site at the origin of a link fixed to
-the trunk whose name contains ``imu``, else at the trunk origin. The sensors, sites and collision
-groups are then added by the generic steps of :mod:`qwalk.robots.build`.
+joints from the trunk; the one at +y is the left leg. A leg of five joints is refused in one line
+naming the joint it lacks (:data:`~qwalk.robots.stance.FULL_LEG_JOINTS`). The sole site is put
+at the centre of the bottom face of the foot's box, x forward and z up; the IMU site at the
+origin of a link fixed to the trunk whose name contains ``imu``, else at the trunk origin. The
+sensors, sites and collision groups are then added by the generic steps of
+:mod:`qwalk.robots.build`.
 
 Default walk parameters and the robot-specific search ranges come from the kinematics
 (:mod:`qwalk.robots.derive`). Where detection fails or a figure needs changing, a small YAML beside
