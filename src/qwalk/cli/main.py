@@ -14,7 +14,7 @@ import warnings
 from collections.abc import Callable, Sequence
 from typing import TextIO
 
-from qwalk.cli.commands import benchmarks, studies, walking
+from qwalk.cli.commands import benchmarks, checking, studies, walking
 from qwalk.cli.options import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from qwalk.errors import QwalkError, QwalkWarning
 
@@ -23,6 +23,7 @@ COMMANDS = (
     walking.register_plot,
     walking.register_walk,
     walking.register_evaluate,
+    checking.register_robot_check,
     studies.register_optimize,
     studies.register_export,
     benchmarks.register_bench,

@@ -7,12 +7,15 @@ CLI.
 Modules: ``plausibility`` (slip, servo and flight figures of a run from its sensor rows),
 ``runner`` (``TrialRunner``, the simulation of protocol runs, and ``ProtocolConfig``),
 ``protocol`` (the trial protocol, :func:`evaluate`, the skating rule), ``walk`` (one walk with a
-report, :func:`run_walk`), ``search`` (what the stabilizer benchmarks share), ``push`` (push
-recovery), ``rough_ground`` (walking over a bumpy height field), ``tuning`` (the PID gain search).
+report, :func:`run_walk`), ``check`` (``qwalk robot-check``: what a robot is made of, and
+whether it stands and walks, :func:`check_robot`), ``search`` (what the stabilizer benchmarks
+share), ``push`` (push recovery), ``rough_ground`` (walking over a bumpy height field),
+``tuning`` (the PID gain search).
 """
 
 from __future__ import annotations
 
+from qwalk.evaluation.check import RobotCheck, check_robot, standing_picture
 from qwalk.evaluation.plausibility import Plausibility, plausibility
 from qwalk.evaluation.protocol import (
     DIRECTIONS,
@@ -59,8 +62,10 @@ __all__ = [
     "EvaluationResult",
     "Plausibility",
     "ProtocolConfig",
+    "RobotCheck",
     "RunRecord",
     "WalkReport",
+    "check_robot",
     "evaluate",
     "grass_heightfield",
     "make_heightfield_model",
@@ -72,5 +77,6 @@ __all__ = [
     "rough_ground_table",
     "run_walk",
     "scalarize",
+    "standing_picture",
     "tune_pid",
 ]
