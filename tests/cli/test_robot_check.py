@@ -86,10 +86,20 @@ def test_exit_1_for_a_walk_short_of_half_the_distance(capsys: pytest.CaptureFixt
     assert report["stood"] and not report["fell"] and report["share"] < MIN_WALK_SHARE
 
 
-def test_exit_2_for_a_bad_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    bad = write(tmp_path, "not xml at all", "robot.urdf")
+@pytest.mark.parametrize(
+    ("name", "problem"),
+    [
+        ("robot.urdf", "not a readable URDF"),
+        # MuJoCo's XML parser reports on two lines; qwalk's message is one.
+        ("robot.xml", "MuJoCo cannot read the MJCF: XML parse error"),
+    ],
+)
+def test_exit_2_for_a_bad_file(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], name: str, problem: str
+) -> None:
+    bad = write(tmp_path, "<mujoco", name)
     line = one_line_error(capsys, ["robot-check", str(bad)])
-    assert line.startswith(f"qwalk: error: {bad}: ")
+    assert line.startswith(f"qwalk: error: {bad}: {problem}")
 
 
 def test_a_speed_must_be_positive(capsys: pytest.CaptureFixture[str]) -> None:

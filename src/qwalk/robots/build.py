@@ -44,6 +44,7 @@ __all__ = [
     "build_spec",
     "colliding",
     "compile_spec",
+    "mujoco_message",
     "pressure_sensor_names",
     "strip_visual_meshes",
 ]
@@ -137,6 +138,11 @@ class SensorLayout:
     foot_size: tuple[float, float]
 
 
+def mujoco_message(error: Exception) -> str:
+    """MuJoCo's message of ``error`` on one line (its XML parser's messages span several)."""
+    return " ".join(str(error).split())
+
+
 def compile_spec(spec: mujoco.MjSpec, name: str) -> mujoco.MjModel:
     """The compiled model of robot ``name``'s spec (delay histories fitted to its timestep).
 
@@ -147,7 +153,9 @@ def compile_spec(spec: mujoco.MjSpec, name: str) -> mujoco.MjModel:
     try:
         return spec.compile()
     except ValueError as error:
-        raise RobotError(f"robot {name!r}: MuJoCo cannot compile the model: {error}") from None
+        raise RobotError(
+            f"robot {name!r}: MuJoCo cannot compile the model: {mujoco_message(error)}"
+        ) from None
 
 
 def build_spec(source: ModelSource, layout: SensorLayout) -> mujoco.MjSpec:
@@ -178,7 +186,9 @@ def _read_spec(source: ModelSource) -> mujoco.MjSpec:
     try:
         return mujoco.MjSpec.from_file(str(source.path))
     except ValueError as error:
-        raise RobotError(f"{source.path}: MuJoCo cannot read the MJCF: {error}") from None
+        raise RobotError(
+            f"{source.path}: MuJoCo cannot read the MJCF: {mujoco_message(error)}"
+        ) from None
 
 
 def _add_sites(spec: mujoco.MjSpec, source: ModelSource) -> None:

@@ -18,7 +18,12 @@ import numpy as np
 from qwalk.errors import RobotError
 from qwalk.gait import WalkParams
 from qwalk.geometry import SIDES
-from qwalk.robots.build import ModelSource, pressure_sensor_names, strip_visual_meshes
+from qwalk.robots.build import (
+    ModelSource,
+    mujoco_message,
+    pressure_sensor_names,
+    strip_visual_meshes,
+)
 from qwalk.robots.derive import derive_robot
 from qwalk.robots.mjcf.actuators import MotorServo, convert_motors, servo_model, servos
 from qwalk.robots.mjcf.detect import (
@@ -44,7 +49,7 @@ def _read(path: Path) -> mujoco.MjSpec:
     try:
         spec = mujoco.MjSpec.from_file(str(path))
     except ValueError as error:
-        raise RobotError(f"{path}: MuJoCo cannot read the MJCF: {error}") from None
+        raise RobotError(f"{path}: MuJoCo cannot read the MJCF: {mujoco_message(error)}") from None
     enable_collisions(spec)
     return spec
 
@@ -67,7 +72,8 @@ def _standing(path: Path) -> tuple[str, mujoco.MjModel, mujoco.MjData]:
     try:
         model = spec.compile()
     except ValueError as error:
-        raise RobotError(f"{path}: MuJoCo cannot compile the MJCF: {error}") from None
+        message = mujoco_message(error)
+        raise RobotError(f"{path}: MuJoCo cannot compile the MJCF: {message}") from None
     data = mujoco.MjData(model)
     data.qpos[:] = stand_qpos(model)
     mujoco.mj_kinematics(model, data)
