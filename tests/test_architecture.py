@@ -16,7 +16,7 @@ PACKAGE = SRC / "qwalk"
 
 LAYERS = ("gait", "kinematics", "robots", "control", "envs", "evaluation", "optimize", "cli")
 """The subpackages bottom-up: each may import those before it, never one after it."""
-FOUNDATION = ("errors", "yamlio", "geometry", "terrain")
+FOUNDATION = ("errors", "yamlio", "geometry", "terrain", "field")
 """Top-level modules every layer may use; they import no layer."""
 
 MAX_MODULE_LINES = 500

@@ -64,6 +64,7 @@ import mujoco
 import numpy as np
 
 from qwalk.errors import ParameterError
+from qwalk.field import add_field_material
 
 __all__ = ["GRASS", "MIN_FIELD_HEIGHT", "Terrain", "add_heightfield", "add_to_spec"]
 
@@ -97,7 +98,8 @@ class Terrain:
         solref: (time constant [s], damping ratio [-]) of the soft contact.
         solimp: (dmin, dmax, width [m], midpoint, power) impedance of the soft contact.
         priority: Geom priority of the floor (above the robots' default 0).
-        rgba: Colour of the floor material (grass green).
+        rgba: Mean colour of the grass (green); the floor shows a field drawn on it
+            (:mod:`qwalk.field`, visual only).
         timestep: Simulation step [s].
         integrator: ``euler``, ``implicitfast``, ``implicit`` or ``rk4``.
         cone: Friction cone, ``pyramidal`` or ``elliptic``.
@@ -182,6 +184,9 @@ GRASS = Terrain(
 def add_to_spec(spec: mujoco.MjSpec, terrain: Terrain = GRASS) -> mujoco.MjSpec:
     """Add the floor, a light and the simulation options of ``terrain`` to ``spec`` (in place).
 
+    The floor's material shows the lines of a KidSize field on the grass (:mod:`qwalk.field`):
+    a visual property only, which no contact reads.
+
     The floor is an infinite plane at z = 0 named ``floor`` with ``contype=1 conaffinity=3``: it
     touches the feet (contype 1) and every other robot geom (contype 2).
 
@@ -192,7 +197,7 @@ def add_to_spec(spec: mujoco.MjSpec, terrain: Terrain = GRASS) -> mujoco.MjSpec:
     Returns:
         The same ``spec``, for chaining.
     """
-    spec.add_material(name=_material(terrain), rgba=list(terrain.rgba), reflectance=0.0)
+    add_field_material(spec, _material(terrain), terrain.rgba[:3])
     spec.worldbody.add_geom(
         name="floor",
         type=mujoco.mjtGeom.mjGEOM_PLANE,

@@ -131,6 +131,28 @@ def test_walk_prints_the_plausibility_figures(capsys: pytest.CaptureFixture[str]
     assert "stance slip" in out and "over rated speed" in out
 
 
+def test_walk_films_with_the_size_camera_and_overlay_asked_for(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    video = tmp_path / "fixed.mp4"
+    argv = ["walk", "--seconds", "0.2", "--video", str(video), "--size", "160", "120"]
+    assert main([*argv, "--camera", "fixed", "--overlay", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["video"] == str(video)
+    assert video.stat().st_size > 0
+
+
+def test_video_options_without_a_video(capsys: pytest.CaptureFixture[str]) -> None:
+    line = one_line_error(capsys, ["walk", "--seconds", "0.1", "--camera", "side"])
+    assert line.endswith("--size, --camera and --overlay need --video")
+
+
+def test_the_walk_command_offers_the_env_cameras() -> None:
+    from qwalk.cli.commands.walking import VIDEO_CAMERAS
+    from qwalk.envs.quintic_walk import CAMERAS
+
+    assert VIDEO_CAMERAS == CAMERAS
+
+
 def test_evaluate_json_has_the_figures_per_direction(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["evaluate", "--protocol", "fast", "--json"]) == 0
     result = json.loads(capsys.readouterr().out)

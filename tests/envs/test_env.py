@@ -13,6 +13,7 @@ from gymnasium.utils.env_checker import check_env
 
 from qwalk.envs import ENV_ID, MAX_EPISODE_STEPS, QuinticWalkEnv, register_envs
 from qwalk.errors import QwalkError
+from qwalk.field import KIDSIZE
 from qwalk.robots import load_robot
 
 register_envs()
@@ -37,6 +38,13 @@ RENDER_SAME_VIEW_TOLERANCE = 2.0
 """Mean absolute pixel difference [0-255] of two views of the robot from the same camera pose."""
 RENDER_CONTENT_MIN_STD = 10.0
 """Pixel standard deviation [0-255] above which a frame shows more than a plain floor."""
+FIELD_LINE_MIN_RGB = 200
+"""Every channel of a field-line pixel is above this; the lit grass stays far below in red."""
+MIN_FIELD_LINE_SHARE = 0.02
+"""Share of the floor's pixels that the field lines cover at least, from every camera at the
+start (measured 3.2-10.6 % for Wolfgang and OP3; the robot's light soles alone 0.2 %)."""
+MAX_ROBOT_SHARE = 0.1
+"""Share of the fixed camera's picture that the robot and its shadow cover at most."""
 SETTLE_STEPS = 125
 """Steps (1 s) after which a reset robot stands still on the grass."""
 SOLE_ON_FLOOR_TOLERANCE = 1e-6
@@ -196,16 +204,50 @@ def test_render_follows_the_robot() -> None:
     env = QuinticWalkEnv("wolfgang", render_mode="rgb_array")
     env.reset(seed=0)
     first = env.render()
-    assert first.shape == (240, 320, 3) and first.dtype == np.uint8
-    env.data.qpos[:2] += (5.0, -3.0)
+    assert first.shape == (480, 640, 3) and first.dtype == np.uint8
+    env.data.qpos[:2] += KIDSIZE.extent
     mujoco.mj_forward(env.model, env.data)
     moved = env.render()
-    # The floor is uniform: a camera that follows the trunk sees the same picture 5.8 m away.
+    # The field repeats every extent: a camera that follows the trunk sees the same picture there.
     assert np.abs(moved.astype(int) - first.astype(int)).mean() < RENDER_SAME_VIEW_TOLERANCE
     assert first.std() > RENDER_CONTENT_MIN_STD
     env.close()
     env.close()
     assert QuinticWalkEnv("wolfgang").render() is None
+
+
+def _line_share(frame: np.ndarray) -> float:
+    """Share of near-white pixels (the field lines) in the lower half of a frame, the floor."""
+    floor = frame[frame.shape[0] // 2 :]
+    return float((floor > FIELD_LINE_MIN_RGB).all(axis=-1).mean())
+
+
+def test_a_fixed_camera_sees_the_field_lines_and_stands_still() -> None:
+    env = QuinticWalkEnv("wolfgang", render_mode="rgb_array", camera="fixed", width=320, height=240)
+    env.reset(seed=0)
+    first = env.render()
+    assert first.shape == (240, 320, 3)
+    env.data.qpos[:2] += (50.0, 50.0)  # out of the picture: the floor alone
+    mujoco.mj_forward(env.model, env.data)
+    floor = env.render()
+    env.close()
+    # The centre circle and halfway line lie in front of the start: white on the grass.
+    assert _line_share(floor) > MIN_FIELD_LINE_SHARE
+    # Still camera: the robot's leaving changed only the part of the picture it covered.
+    assert (floor != first).any(axis=-1).mean() < MAX_ROBOT_SHARE
+
+
+@pytest.mark.parametrize("camera", ["track", "side"])
+def test_the_following_cameras_see_field_lines(camera: str) -> None:
+    env = QuinticWalkEnv("wolfgang", render_mode="rgb_array", camera=camera)
+    env.reset(seed=0)
+    assert _line_share(env.render()) > MIN_FIELD_LINE_SHARE
+    env.close()
+
+
+def test_an_unknown_camera_lists_the_choices() -> None:
+    with pytest.raises(QwalkError, match=r"camera must be one of \['track', 'fixed', 'side'\]"):
+        QuinticWalkEnv("wolfgang", camera="top")
 
 
 def test_unknown_robot_lists_the_built_in_ones() -> None:

@@ -12,6 +12,13 @@ from _robots import stand_idle
 from qwalk.control import WalkController
 from qwalk.errors import QwalkError
 from qwalk.evaluation import run_walk
+from qwalk.evaluation.video import (
+    VIDEO_FPS,
+    SpeedMeter,
+    VideoOptions,
+    draw_overlay,
+    overlay_lines,
+)
 from qwalk.robots import load_robot
 
 ROBOTS = ("wolfgang", "op3")
@@ -19,6 +26,12 @@ WALK_SECONDS = 10.0
 STAND_SECONDS = 5.0
 MIN_FRACTION = 0.75
 """Share of the commanded distance (or angle) a walk must cover."""
+OVERLAY_ROWS = 80
+"""Rows of a 240-row frame that the overlay's three lines of text take at most [px]."""
+OVERLAY_WHITE = 200
+"""Every channel of a pixel of the overlay's letters is above this (MP4 blurs them a little)."""
+OVERLAY_MIN_PIXELS = 200
+"""Pixels of three lines of letters at least."""
 WOLFGANG_HEIGHT = 0.83
 """[m] The speeds below are Wolfgang's; another robot's linear speeds scale with its height."""
 WALKS: dict[str, tuple[tuple[float, float, float], int, float]] = {
@@ -132,6 +145,48 @@ def test_run_walk_writes_a_video(tmp_path) -> None:  # type: ignore[no-untyped-d
     assert report.ticks == 50
     assert report.to_dict()["real_time_factor"] == pytest.approx(report.real_time_factor)
     assert "wolfgang" in report.summary()
+    assert _frames(path)[0].shape == (480, 640, 3)
+
+
+def test_a_video_of_another_size_camera_and_overlay(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    options = VideoOptions(
+        path=tmp_path / "side.mp4", width=320, height=240, camera="side", overlay=True
+    )
+    report = run_walk("wolfgang", None, (0.1, 0.0, 0.0), 0.4, video=options)
+    frames = _frames(options.path)
+    assert report.video == str(options.path)
+    assert len(frames) == round(0.4 * VIDEO_FPS) and frames[0].shape == (240, 320, 3)
+    # The overlay's white text in the top left corner, on the black sky of the side view.
+    corner = frames[-1][:OVERLAY_ROWS, : options.width // 2]
+    assert (corner > OVERLAY_WHITE).all(axis=-1).any()
+    with pytest.raises(QwalkError, match="camera must be one of"):
+        VideoOptions(path=tmp_path / "x.mp4", camera="top")
+
+
+def _frames(path) -> list[np.ndarray]:  # type: ignore[no-untyped-def]
+    import imageio.v2 as imageio
+
+    with imageio.get_reader(str(path)) as reader:
+        return list(reader.iter_data())  # list(reader) asks for its length: unknown (inf)
+
+
+def test_the_speed_meter_turns_the_window_into_the_heading_frame() -> None:
+    meter = SpeedMeter(window=1.0)
+    assert meter.velocity() == (0.0, 0.0, 0.0)
+    # 0.2 m/s along world +y, turning at 0.1 rad/s to face +y at the end: 0.2 m/s forward.
+    for k in range(21):
+        t = 0.1 * k
+        meter.add(t, 0.0, 0.2 * t, 0.5 * math.pi + 0.1 * (t - 2.0))
+    vx, vy, wz = meter.velocity()
+    assert (vx, vy, wz) == pytest.approx((0.2, 0.0, 0.1), abs=1e-9)
+
+
+def test_the_overlay_writes_into_the_frame() -> None:
+    frame = np.zeros((240, 320, 3), dtype=np.uint8)
+    drawn = draw_overlay(frame, overlay_lines(np.array([0.2, 0.0, 0.1]), (0.19, 0.01, 0.1), 1.5))
+    assert drawn.shape == frame.shape and not frame.any()
+    assert (drawn[:OVERLAY_ROWS] > OVERLAY_WHITE).all(axis=-1).sum() > OVERLAY_MIN_PIXELS
+    assert not drawn[OVERLAY_ROWS:].any()
 
 
 def _pose(position: np.ndarray, xmat: np.ndarray) -> np.ndarray:

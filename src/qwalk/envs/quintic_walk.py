@@ -85,7 +85,7 @@ seed gives the same start. The servo targets start at the noise-free standing po
 | Parameter                   | Type              | Default    | Description               |
 |-----------------------------|-------------------|------------|---------------------------|
 | ``robot``                   | str or Robot      | "wolfgang" | name, file path or Robot  |
-| ``render_mode``             | None, "rgb_array" | None       | camera following trunk    |
+| ``render_mode``             | None, "rgb_array" | None       | frames of ``camera``      |
 | ``control_hz``              | float             | 125        | control rate [Hz]         |
 | ``command``                 | 3 floats          | (0, 0, 0)  | initial (vx, vy, wz)      |
 | ``tracking_lin_vel_weight`` | float             | 1.0        | ``w_lin``                 |
@@ -93,8 +93,14 @@ seed gives the same start. The servo targets start at the noise-free standing po
 | ``alive_weight``            | float             | 0.1        | ``w_alive``               |
 | ``tracking_sigma``          | float             | 0.25       | ``sigma`` [(m/s)²]        |
 | ``reset_noise_scale``       | float             | 0.002      | joint noise at reset [rad]|
-| ``width``, ``height``       | int               | 320, 240   | frame size [px]           |
+| ``width``, ``height``       | int               | 640, 480   | frame size [px]           |
+| ``camera``                  | str               | "track"    | "track", "fixed", "side"  |
 | ``model``                   | MjModel or None   | None       | the robot on other ground |
+
+The cameras (:data:`CAMERAS`): ``track`` follows the trunk from the front left, ``side`` follows
+it from its right-hand side at the start (the robot walks left to right), ``fixed`` stands still
+and looks at the start area. The floor shows the lines of a RoboCup KidSize field
+(:mod:`qwalk.field`), centre mark at the origin, so that the motion shows in the picture.
 
 ``model`` replaces ``robot.make_model()``: the robot's own spec with other terrain (a height
 field, a raised patch), compiled; it must hold the robot's bodies, joints, sites and sensors.
@@ -105,7 +111,8 @@ optional; ``params`` sets the standing pose of this and later resets.
 
 ## Version History
 
-* v0: first version.
+* v0: first version; frames 640 x 480 (were 320 x 240), the field lines and ``camera`` added
+  later (the physics unchanged).
 """
 
 from __future__ import annotations
@@ -125,16 +132,27 @@ from qwalk.gait import WalkParams
 from qwalk.kinematics import LegIK, standing_leg_angles
 from qwalk.robots import Robot, fill_control_history, load_robot
 
-__all__ = ["QuinticWalkEnv"]
+__all__ = ["CAMERAS", "QuinticWalkEnv"]
 
 STANDING_IK_MAX_SOLVES = 10
 """Upper bound on IK solves that bring the standing pose from the bent-knee seed to tolerance."""
 CAMERA_DISTANCE_PER_HEIGHT = 2.0
-"""Distance of the tracking camera from the trunk, in robot heights."""
+"""Distance of the tracking cameras from the trunk, in robot heights."""
 CAMERA_ELEVATION = -15.0
-"""Elevation of the tracking camera [deg] (negative: looking down)."""
+"""Elevation of the tracking cameras [deg] (negative: looking down)."""
 CAMERA_AZIMUTH = 135.0
-"""Azimuth of the tracking camera [deg] (MuJoCo convention; 135: front left of the robot)."""
+"""Azimuth of the ``track`` camera [deg] (MuJoCo convention; 135: front left of the robot)."""
+SIDE_CAMERA_AZIMUTH = 90.0
+"""Azimuth of the ``side`` camera [deg]: it looks along +y, so +x runs to the right."""
+FIXED_CAMERA_DISTANCE_PER_HEIGHT = 4.0
+"""Distance of the ``fixed`` camera from its look-at point, in robot heights."""
+FIXED_CAMERA_ELEVATION = -25.0
+"""Elevation of the ``fixed`` camera [deg]: steeper, to see the field lines ahead."""
+FIXED_CAMERA_LOOKAT_PER_HEIGHT = (1.0, 0.0, 0.4)
+"""Look-at point of the ``fixed`` camera in robot heights: ahead of the start, so that the first
+metres of a forward walk stay in the picture."""
+CAMERAS = ("track", "fixed", "side")
+"""The camera choices of ``render``."""
 _RESET_OPTIONS = ("command", "params")
 _RENDER_MODES = ["rgb_array"]
 
@@ -163,11 +181,12 @@ class QuinticWalkEnv(gym.Env):
         alive_weight: float = 0.1,
         tracking_sigma: float = 0.25,
         reset_noise_scale: float = 0.002,
-        width: int = 320,
-        height: int = 240,
+        width: int = 640,
+        height: int = 480,
+        camera: str = "track",
         model: mujoco.MjModel | None = None,
     ) -> None:
-        _check_arguments(render_mode, tracking_sigma, reset_noise_scale)
+        _check_arguments(render_mode, tracking_sigma, reset_noise_scale, camera)
         self.robot = robot if isinstance(robot, Robot) else load_robot(robot)
         self.render_mode = render_mode
         self.model = self.robot.make_model() if model is None else model
@@ -190,7 +209,7 @@ class QuinticWalkEnv(gym.Env):
         self._ids = ModelIds.resolve(self.model, self.robot)
         self._falls = FallRule(reference_height=self.robot.standing_trunk_height)
         self._renderer: mujoco.Renderer | None = None
-        self._camera = _tracking_camera(self._ids.trunk, self.robot.height)
+        self._camera = _camera(camera, self._ids.trunk, self.robot.height)
         self.action_space = _action_space(self.model, self.robot)
         self.observation_space = _observation_space(self.model.nu)
 
@@ -387,10 +406,15 @@ class QuinticWalkEnv(gym.Env):
     # ------------------------------------------------------------------ rendering
 
     def render(self) -> np.ndarray | None:
-        """(height, width, 3) uint8 frame of a camera following the trunk (None: no render_mode)."""
+        """(height, width, 3) uint8 frame of the env's camera (None: no render_mode)."""
         if self.render_mode is None:
             return None
         if self._renderer is None:
+            # The offscreen buffer must hold the frame (MuJoCo's default is 640 x 480); a visual
+            # setting, which the physics never reads.
+            visual = self.model.vis.global_
+            visual.offwidth = max(visual.offwidth, self.width)
+            visual.offheight = max(visual.offheight, self.height)
             self._renderer = mujoco.Renderer(self.model, self.height, self.width)
         self._renderer.update_scene(self.data, camera=self._camera)
         return self._renderer.render()
@@ -403,11 +427,13 @@ class QuinticWalkEnv(gym.Env):
 
 
 def _check_arguments(
-    render_mode: str | None, tracking_sigma: float, reset_noise_scale: float
+    render_mode: str | None, tracking_sigma: float, reset_noise_scale: float, camera: str
 ) -> None:
     """Raise a QwalkError naming the first constructor argument out of its range."""
     if render_mode is not None and render_mode not in _RENDER_MODES:
         raise QwalkError(f"render_mode must be None or one of {_RENDER_MODES}, got {render_mode!r}")
+    if camera not in CAMERAS:
+        raise QwalkError(f"camera must be one of {list(CAMERAS)}, got {camera!r}")
     if tracking_sigma <= 0:
         raise QwalkError(f"tracking_sigma must be positive, got {tracking_sigma}")
     if reset_noise_scale < 0:
@@ -425,14 +451,22 @@ def _substeps(control_hz: float, timestep: float) -> int:
     return n_substeps
 
 
-def _tracking_camera(trunk: int, robot_height: float) -> mujoco.MjvCamera:
-    """A camera that follows body ``trunk`` from the front left, at a distance scaled by height."""
+def _camera(kind: str, trunk: int, robot_height: float) -> mujoco.MjvCamera:
+    """The camera ``kind`` of :data:`CAMERAS`, its distances scaled by the robot's height [m];
+    the tracking ones follow body ``trunk``."""
     camera = mujoco.MjvCamera()
+    if kind == "fixed":
+        camera.type = mujoco.mjtCamera.mjCAMERA_FREE
+        camera.lookat[:] = np.asarray(FIXED_CAMERA_LOOKAT_PER_HEIGHT) * robot_height
+        camera.distance = FIXED_CAMERA_DISTANCE_PER_HEIGHT * robot_height
+        camera.elevation = FIXED_CAMERA_ELEVATION
+        camera.azimuth = CAMERA_AZIMUTH
+        return camera
     camera.type = mujoco.mjtCamera.mjCAMERA_TRACKING
     camera.trackbodyid = trunk
     camera.distance = CAMERA_DISTANCE_PER_HEIGHT * robot_height
     camera.elevation = CAMERA_ELEVATION
-    camera.azimuth = CAMERA_AZIMUTH
+    camera.azimuth = SIDE_CAMERA_AZIMUTH if kind == "side" else CAMERA_AZIMUTH
     return camera
 
 

@@ -7,8 +7,9 @@ CLI.
 Modules: ``plausibility`` (slip, servo and flight figures of a run from its sensor rows),
 ``runner`` (``TrialRunner``, the simulation of protocol runs, and ``ProtocolConfig``),
 ``protocol`` (the trial protocol, :func:`evaluate`, the skating rule), ``walk`` (one walk with a
-report, :func:`run_walk`), ``search`` (what the stabilizer benchmarks share), ``push`` (push
-recovery), ``rough_ground`` (walking over a bumpy height field), ``tuning`` (the PID gain search).
+report, :func:`run_walk`), ``video`` (its video: size, camera, overlay), ``search`` (what the
+stabilizer benchmarks share), ``push`` (push recovery), ``rough_ground`` (walking over a bumpy
+height field), ``tuning`` (the PID gain search).
 """
 
 from __future__ import annotations

@@ -19,14 +19,13 @@ from qwalk.control import StabilizerConfig, WalkController
 from qwalk.envs.quintic_walk import QuinticWalkEnv
 from qwalk.errors import QwalkError
 from qwalk.evaluation.plausibility import Plausibility, RunRows
+from qwalk.evaluation.video import VIDEO_FPS, SpeedMeter, VideoOptions, draw_overlay, overlay_lines
 from qwalk.gait import WalkParams
 from qwalk.robots import Robot, load_robot
 from qwalk.robots.sensors import PlausibilitySensors
 
 __all__ = ["WalkReport", "run_walk"]
 
-VIDEO_FPS = 25.0
-"""Frame rate of the MP4 [Hz]; a frame is rendered every round(control_hz / VIDEO_FPS) ticks."""
 _US_PER_S = 1e6
 
 
@@ -112,7 +111,7 @@ def run_walk(
     params: WalkParams | None,
     cmd: tuple[float, float, float],
     seconds: float,
-    video: str | Path | None = None,
+    video: str | Path | VideoOptions | None = None,
     seed: int = 0,
     stabilizer: StabilizerConfig | None = None,
     ramp: float = 0.0,
@@ -124,7 +123,8 @@ def run_walk(
         params: Walk parameters; None takes ``robot.default_params``.
         cmd: (vx [m/s], vy [m/s], wz [rad/s]) in the trunk heading frame, held throughout.
         seconds: Duration [s].
-        video: Where to write an MP4 of the walk (needs the ``video`` extra, imageio-ffmpeg).
+        video: Where to write an MP4 of the walk (needs the ``video`` extra, imageio-ffmpeg): a
+            path (640 x 480, tracking camera, no overlay) or :class:`VideoOptions`.
         seed: Seed of the reset noise.
         stabilizer: Closed-loop stabilization of the controller (None: open loop).
         ramp: Seconds over which the command rises linearly from standstill to ``cmd``, as a
@@ -139,18 +139,60 @@ def run_walk(
         raise QwalkError(f"ramp must not be negative, got {ramp}")
     robot = robot if isinstance(robot, Robot) else load_robot(robot)
     params = robot.default_params if params is None else params
-    writer = _video_writer(video) if video is not None else None
-    env = QuinticWalkEnv(robot, render_mode="rgb_array" if writer else None)
+    if video is not None and not isinstance(video, VideoOptions):
+        video = VideoOptions(path=video)
+    env = _env(robot, video)
+    film = _Film(video, env) if video is not None else None
     controller = WalkController(robot, params, control_dt=env.dt, stabilizer=stabilizer)
     try:
         obs, start = env.reset(seed=seed, options={"command": cmd, "params": params})
         ramp_ticks = round(ramp / env.dt)
-        walked = _walk(env, controller, obs, start, round(seconds / env.dt), writer, ramp_ticks)
+        walked = _walk(env, controller, obs, start, round(seconds / env.dt), film, ramp_ticks)
     finally:
         env.close()
-        if writer is not None:
-            writer.close()
-    return _report(robot, cmd, seconds, env.dt, start, walked, video)
+        if film is not None:
+            film.close()
+    path = None if video is None else video.path
+    return _report(robot, cmd, seconds, env.dt, start, walked, path)
+
+
+def _env(robot: Robot, video: VideoOptions | None) -> QuinticWalkEnv:
+    """The walk's env: rendering frames of the video's size and camera if there is a video."""
+    if video is None:
+        return QuinticWalkEnv(robot)
+    return QuinticWalkEnv(
+        robot,
+        render_mode="rgb_array",
+        width=video.width,
+        height=video.height,
+        camera=video.camera,
+    )
+
+
+class _Film:
+    """The video of a walk: a frame every round(1 / (VIDEO_FPS dt)) ticks, the overlay on it."""
+
+    def __init__(self, options: VideoOptions, env: QuinticWalkEnv) -> None:
+        self.options, self.env = options, env
+        self.every = max(1, round(1.0 / (VIDEO_FPS * env.dt)))
+        self.speed = SpeedMeter()
+        self._writer = options.writer()
+
+    def tick(self, ticks: int, command: np.ndarray, info: dict[str, Any], yaw: float) -> None:
+        """After tick ``ticks`` under ``command`` (3,), with ``info`` and the trunk's unwrapped
+        ``yaw`` [rad]: on a frame tick, sample the speed and write a frame."""
+        if ticks % self.every:
+            return
+        x, y = info["base_pos"][:2]
+        self.speed.add(info["sim_time"], float(x), float(y), yaw)
+        frame = self.env.render()
+        if self.options.overlay:
+            lines = overlay_lines(command, self.speed.velocity(), info["sim_time"])
+            frame = draw_overlay(frame, lines)
+        self._writer.append_data(frame)
+
+    def close(self) -> None:
+        self._writer.close()
 
 
 def _report(
@@ -222,17 +264,17 @@ def _walk(
     obs: dict[str, Any],
     info: dict[str, Any],
     n_ticks: int,
-    writer: Any,
+    film: _Film | None,
     ramp_ticks: int = 0,
 ) -> _Walked:
     """Up to ``n_ticks`` ticks from observation ``obs`` and info ``info``, ended by a fall; the
     command of ``obs`` rises linearly over the first ``ramp_ticks``.
 
-    Renders a frame to ``writer`` (if not None) every round(1 / (VIDEO_FPS dt)) ticks.
+    Films the walk with ``film`` (if not None).
     """
     command = np.asarray(obs["command"], dtype=float)
-    frame_every = max(1, round(1.0 / (VIDEO_FPS * env.dt)))
-    yaw_total, last_yaw = 0.0, info["base_rpy"][2]
+    start_yaw = last_yaw = info["base_rpy"][2]
+    yaw_total = 0.0
     rows = RunRows(PlausibilitySensors.from_model(env.model), env.dt)
     engine_s = ik_s = physics_s = 0.0
     ticks, fell = 0, False
@@ -240,6 +282,7 @@ def _walk(
         ticks += 1
         if ticks <= ramp_ticks:
             obs = {**obs, "command": command * (ticks / ramp_ticks)}
+        given = obs["command"]
         action = controller.act(obs)
         start = time.perf_counter()
         obs, _, fell, _, info = env.step(action)
@@ -250,15 +293,6 @@ def _walk(
         yaw = info["base_rpy"][2]
         yaw_total += math.remainder(yaw - last_yaw, 2.0 * math.pi)
         last_yaw = yaw
-        if writer is not None and ticks % frame_every == 0:
-            writer.append_data(env.render())
+        if film is not None:
+            film.tick(ticks, given, info, start_yaw + yaw_total)
     return _Walked(ticks, fell, info, yaw_total, engine_s, ik_s, physics_s, rows)
-
-
-def _video_writer(path: str | Path):  # type: ignore[no-untyped-def]
-    """An imageio MP4 writer at :data:`VIDEO_FPS`; a clear error without the ``video`` extra."""
-    try:
-        import imageio.v2 as imageio
-    except ImportError as error:
-        raise QwalkError("--video needs imageio: pip install 'qwalk[video]'") from error
-    return imageio.get_writer(str(path), fps=VIDEO_FPS, macro_block_size=1)

@@ -8,6 +8,10 @@ from pathlib import Path
 
 import qwalk.cli.options as options
 
+VIDEO_CAMERAS = ("track", "fixed", "side")
+"""The env's ``CAMERAS``, spelt out so that ``--help`` needs no MuJoCo import (a test checks that
+they agree)."""
+
 
 def register_robots(commands: options.Commands) -> None:
     robots = commands.add_parser("robots", help="list the built-in robots")
@@ -116,6 +120,22 @@ def register_walk(commands: options.Commands) -> None:
     options.add_cmd(walk)
     walk.add_argument("--seconds", type=float, default=10.0)
     walk.add_argument("--video", help="write an MP4 of the walk here")
+    walk.add_argument(
+        "--size",
+        nargs=2,
+        type=int,
+        metavar=("W", "H"),
+        help="video frame size in pixels (default 640 480)",
+    )
+    walk.add_argument(
+        "--camera",
+        choices=VIDEO_CAMERAS,
+        help="track: follows the robot from the front left; fixed: looks at the start area; "
+        "side: follows from the side (default track)",
+    )
+    walk.add_argument(
+        "--overlay", action="store_true", help="draw the command and achieved speed on the video"
+    )
     walk.add_argument("--seed", type=int, default=0)
     walk.add_argument(
         "--ramp",
@@ -133,12 +153,13 @@ def _run_walk(args: argparse.Namespace) -> int:
     from qwalk.evaluation import run_walk
 
     robot, params = options.load_params(args)
+    video = _video_options(args)
     report = run_walk(
         robot,
         params,
         tuple(args.cmd),
         args.seconds,
-        video=args.video,
+        video=video,
         seed=args.seed,
         stabilizer=options.stabilizer(args),
         ramp=args.ramp,
@@ -148,6 +169,26 @@ def _run_walk(args: argparse.Namespace) -> int:
         return 0
     print(report.summary())
     return 0
+
+
+def _video_options(args: argparse.Namespace):  # type: ignore[no-untyped-def]
+    """The ``VideoOptions`` of ``--video``, ``--size``, ``--camera`` and ``--overlay`` (None
+    without ``--video``; a QwalkError if the others come without it)."""
+    from qwalk.errors import QwalkError
+    from qwalk.evaluation.video import VideoOptions
+
+    if not args.video:
+        if args.size is not None or args.camera is not None or args.overlay:
+            raise QwalkError("--size, --camera and --overlay need --video")
+        return None
+    width, height = args.size or (640, 480)
+    return VideoOptions(
+        path=args.video,
+        width=width,
+        height=height,
+        camera=args.camera or "track",
+        overlay=args.overlay,
+    )
 
 
 def register_evaluate(commands: options.Commands) -> None:
