@@ -153,6 +153,16 @@ def test_the_walk_command_offers_the_env_cameras() -> None:
     assert VIDEO_CAMERAS == CAMERAS
 
 
+def test_bench_push_plot_needs_curves_and_a_folder(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    argv = ["bench", "--push", "--plot", str(tmp_path / "push.png"), "--curve-step", "0"]
+    assert one_line_error(capsys, argv).endswith("it needs a --curve-step above 0")
+    missing = str(tmp_path / "no" / "push.png")
+    line = one_line_error(capsys, ["bench", "--push", "--plot", missing])
+    assert line.endswith(f"cannot write {missing}: its directory does not exist")
+
+
 def test_evaluate_json_has_the_figures_per_direction(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["evaluate", "--protocol", "fast", "--json"]) == 0
     result = json.loads(capsys.readouterr().out)

@@ -1,4 +1,5 @@
-"""A picture of the walk engine's trajectories, the first thing to look at when tuning."""
+"""Pictures: the walk engine's trajectories, the first thing to look at when tuning, and the
+survival curves of the push benchmark."""
 
 from __future__ import annotations
 
@@ -12,9 +13,48 @@ from matplotlib.figure import Figure
 from qwalk.errors import QwalkError
 from qwalk.gait import WalkEngine, WalkParams, WalkState
 
-__all__ = ["plot_trajectories"]
+__all__ = ["plot_survival_curves", "plot_trajectories"]
 
 _AXES = ("x [m]", "y [m]", "z [m]", "roll [rad]", "pitch [rad]", "yaw [rad]")
+
+
+def plot_survival_curves(report: dict, out_path: str | Path) -> Path:
+    """Draw the survival curves of a push benchmark report (run with ``curve_step``) as a PNG.
+
+    One panel per push direction: the share of trials surviving each impulse of the grid, one
+    line per stabilizer mode, and the all-survive figure of each mode as a dashed vertical line.
+
+    Returns:
+        ``out_path`` as a :class:`~pathlib.Path`.
+
+    Raises:
+        QwalkError: the report has no curves, or the output directory is missing.
+    """
+    out_path = Path(out_path)
+    if "curves" not in report:
+        raise QwalkError("the push report has no survival curves (run it with a curve step)")
+    if not out_path.parent.is_dir():
+        raise QwalkError(f"cannot write {out_path}: directory {out_path.parent} does not exist")
+    curves = report["curves"]
+    figure = Figure(figsize=(4.5 * len(curves), 3.8), layout="constrained")
+    FigureCanvasAgg(figure)
+    axes = np.atleast_1d(figure.subplots(1, len(curves), sharey=True))
+    figure.suptitle(
+        f"push survival, {report['robot']} at {report['command'][0]:g} m/s "
+        f"({report['trials']} trials, {report['push_duration'] * 1000:.0f} ms pushes)"
+    )
+    for ax, (name, row) in zip(axes, curves.items(), strict=True):
+        for mode, curve in row.items():
+            (line,) = ax.plot(curve["values"], curve["survived"], marker="o", ms=3, label=mode)
+            ax.axvline(report["impulse"][name][mode], color=line.get_color(), ls="--", lw=0.8)
+        ax.set_title(f"push from the {name}", fontsize=10)
+        ax.set_xlabel("impulse [N·s]")
+        ax.set_ylim(-0.03, 1.03)
+        ax.grid(alpha=0.3)
+        ax.legend(title="stabilizer", fontsize=8)
+    axes[0].set_ylabel("share of trials surviving")
+    figure.savefig(out_path, dpi=90)
+    return out_path
 
 
 def plot_trajectories(

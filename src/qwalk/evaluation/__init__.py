@@ -30,6 +30,7 @@ from qwalk.evaluation.push import (
     PUSH_DIRECTIONS,
     PUSH_DURATION,
     push_benchmark,
+    push_curve_table,
     push_survived,
     push_table,
 )
@@ -67,6 +68,7 @@ __all__ = [
     "make_heightfield_model",
     "plausibility",
     "push_benchmark",
+    "push_curve_table",
     "push_survived",
     "push_table",
     "rough_ground_benchmark",

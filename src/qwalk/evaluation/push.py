@@ -9,6 +9,14 @@ not standing in a stability-stop pause) by then. The figure per direction
 is the largest impulse [N·s] survived in every one of ``trials`` seeded trials, found by raising
 the impulse by :data:`~qwalk.evaluation.search.GROWTH` until a trial falls and then bisecting to
 ``resolution``; with the stabilizer off (the open-loop walk of the paper) and on.
+
+That figure rests on the one trial that falls first, on a boundary that is chaotic. With
+``curve_step`` the benchmark also measures the survival curve: every trial at every impulse of the
+grid ``curve_step, 2 curve_step, ...`` until no trial survives, and the share surviving each. The
+all-survive figure then comes from the same runs (bisected inside the grid step where the share
+first drops below 1), so the two agree; the half-survive figure is the largest impulse measured
+that at least half the trials survive (never below the all-survive one). The grid costs more runs
+than the search alone (the report counts them: ``runs``).
 """
 
 from __future__ import annotations
@@ -32,6 +40,7 @@ __all__ = [
     "PUSH_DIRECTIONS",
     "PUSH_DURATION",
     "push_benchmark",
+    "push_curve_table",
     "push_survived",
     "push_table",
 ]
@@ -50,6 +59,8 @@ WARMUP_SECONDS = 2.0
 """Walking before the earliest push [s]: the start-up steps are over."""
 OBSERVE_SECONDS = 3.0
 """A push is survived if the robot has not fallen this long after it [s]."""
+HALF = 0.5
+"""Share of surviving trials of the second figure of a curve (the median trial's impulse)."""
 START_IMPULSE = 1.0
 """First impulse tried [N·s] (Wolfgang, 6.1 kg: a velocity change of 0.16 m/s)."""
 MAX_IMPULSE = 40.0
@@ -68,9 +79,12 @@ class _PushTrial:
         delay = np.random.default_rng(walk.seed).uniform(0.0, 1.0 / walk.params.freq)
         self.push_tick = round((WARMUP_SECONDS + delay) / walk.env.dt)
         self._trunk = walk.env.model.body(walk.robot.trunk_body).id
+        self.runs = 0
+        """Pushes simulated so far (the benchmark's cost)."""
 
     def __call__(self, impulse: float) -> bool:
         """Whether the robot survives a push of ``impulse`` [N·s]."""
+        self.runs += 1
         env = self.walk.env
         controller, obs = self.walk.start()
         push_ticks = max(1, round(PUSH_DURATION / env.dt))
@@ -127,10 +141,12 @@ def push_benchmark(
     modes: Sequence[str] = search.MODES,
     seed: int = 0,
     resolution: float = 0.1,
+    curve_step: float | None = None,
     command: tuple[float, float, float] = PUSH_COMMAND,
     on_progress: Callable[[str], None] | None = None,
 ) -> dict[str, Any]:
-    """The largest impulse survived in every trial, per direction, stabilizer off and on.
+    """The largest impulse survived in every trial, per direction, stabilizer off and on; with
+    ``curve_step`` also the survival curves (module docstring).
 
     Args:
         robot: the robot (Wolfgang by default).
@@ -141,12 +157,18 @@ def push_benchmark(
         modes: a subset of ``("off", "on")``.
         seed: first seed.
         resolution: bisection resolution [N·s].
+        curve_step: step of the survival curves' impulse grid [N·s] (None: no curves).
         command: walking command during the trials.
         on_progress: called with a line of text after each direction and mode.
 
     Returns:
         ``{"robot", "command", "trials", "push_duration", "resolution", "wall_seconds",
-        "impulse": {direction: {mode: N·s}}, "gain": {direction: on / off}}``.
+        "impulse": {direction: {mode: N·s}}, "gain": {direction: on / off},
+        "runs": {direction: {mode: pushes simulated}}}``; with ``curve_step`` also
+        ``"curve_step"``, ``"curves": {direction: {mode: {"values": [N·s], "survived": [share]}}}``
+        and ``"half": {direction: {mode: N·s}}`` (the largest impulse measured that at least
+        :data:`HALF` of the trials survive: a grid value, or the all-survive impulse if that is
+        larger).
     """
     robot, params = search.robot_and_params(robot, params)
     directions = tuple(directions)
@@ -154,20 +176,62 @@ def push_benchmark(
     configs = search.mode_configs(stabilizer, modes)
     if trials < 1 or resolution <= 0:
         raise QwalkError(f"need trials >= 1 and resolution > 0, got {trials}, {resolution}")
+    if curve_step is not None and curve_step <= 0:
+        raise QwalkError(f"curve_step must be positive, got {curve_step}")
     start = time.perf_counter()
     env = QuinticWalkEnv(robot)
-    table: dict[str, dict[str, float]] = {name: {} for name in directions}
+    figures: dict[str, dict[str, dict[str, Any]]] = {name: {} for name in directions}
     for name in directions:
         for mode, config in configs:
             walks = search.walk_trials([env] * trials, robot, params, config, seed, command)
-            direction = PUSH_DIRECTIONS[name]
-            cases: list[Callable[[float], bool]] = [_PushTrial(w, direction) for w in walks]
-            best = search.largest_survived(cases, START_IMPULSE, MAX_IMPULSE, resolution)
-            table[name][mode] = best
+            cases = [_PushTrial(w, PUSH_DIRECTIONS[name]) for w in walks]
+            figures[name][mode] = found = _measure(cases, resolution, curve_step)
             if on_progress is not None:
-                on_progress(f"push {name} stabilizer {mode}: {best:.2f} N·s")
+                on_progress(f"push {name} stabilizer {mode}: {_progress(found)}")
+    return _report(robot, command, trials, resolution, curve_step, figures, start)
+
+
+def _measure(
+    cases: list[_PushTrial], resolution: float, curve_step: float | None
+) -> dict[str, Any]:
+    """The figures of one direction and mode: ``impulse`` and ``runs``, with ``curve_step``
+    also ``curve`` (a :class:`~qwalk.evaluation.search.SurvivalCurve`)."""
+    trials: list[Callable[[float], bool]] = list(cases)
+    if curve_step is None:
+        best = search.largest_survived(trials, START_IMPULSE, MAX_IMPULSE, resolution)
+        return {"impulse": best, "runs": sum(case.runs for case in cases)}
+    curve = search.survival_curve(trials, curve_step, MAX_IMPULSE)
+    best = search.largest_survived_on_grid(curve, trials, resolution)
+    # The all-survive impulse is a measured point too, bisected past the grid's last whole value.
+    half = max(curve.largest_at_least(HALF), best)
+    runs = sum(case.runs for case in cases)
+    return {"impulse": best, "runs": runs, "curve": curve, "half": half}
+
+
+def _progress(found: dict[str, Any]) -> str:
+    text = f"{found['impulse']:.2f} N·s ({found['runs']} pushes)"
+    if "curve" in found:
+        text += f", half survive {found['half']:.2f} N·s"
+    return text
+
+
+def _report(
+    robot: Robot,
+    command: tuple[float, float, float],
+    trials: int,
+    resolution: float,
+    curve_step: float | None,
+    figures: dict[str, dict[str, dict[str, Any]]],
+    start: float,
+) -> dict[str, Any]:
+    """The JSON-ready report of :func:`push_benchmark` from the figures per direction and mode."""
+
+    def per_mode(key: Callable[[dict[str, Any]], Any]) -> dict[str, dict[str, Any]]:
+        return {name: {mode: key(f) for mode, f in row.items()} for name, row in figures.items()}
+
+    table = per_mode(lambda found: found["impulse"])
     gains = {name: search.gain(row) for name, row in table.items()}
-    return {
+    report = {
         "robot": robot.name,
         "command": list(command),
         "trials": trials,
@@ -176,27 +240,62 @@ def push_benchmark(
         "wall_seconds": time.perf_counter() - start,
         "impulse": table,
         "gain": {name: ratio for name, ratio in gains.items() if ratio is not None},
+        "runs": per_mode(lambda found: found["runs"]),
     }
+    if curve_step is not None:
+        report["curve_step"] = curve_step
+        report["curves"] = per_mode(lambda found: found["curve"].to_dict())
+        report["half"] = per_mode(lambda found: found["half"])
+    return report
 
 
 def push_table(report: dict[str, Any]):  # type: ignore[no-untyped-def]
-    """A ``rich`` table of a :func:`push_benchmark` report: impulse off / on and gain per
-    direction."""
+    """A ``rich`` table of a :func:`push_benchmark` report: per direction the impulse all trials
+    survive off / on, beside it (with curves) the impulse half survive, and the gain."""
     from rich.table import Table
 
     table = Table(
         title=f"push recovery, {report['robot']} at {report['command'][0]:g} m/s "
         f"({report['trials']} trials, {report['push_duration'] * 1000:.0f} ms pushes)"
     )
-    for column in ("push from", "off [N·s]", "on [N·s]", "gain"):
+    halves = report.get("half")
+    columns = ["push from"]
+    for mode in search.MODES:
+        columns += [f"{mode}: all [N·s]", f"{mode}: half [N·s]"] if halves else [f"{mode} [N·s]"]
+    for column in (*columns, "gain"):
         table.add_column(column, justify="left" if column == "push from" else "right")
     for name, row in report["impulse"].items():
-        off, on = row.get("off"), row.get("on")
+        cells = [name]
+        for mode in search.MODES:
+            cells.append(_cell(row.get(mode)))
+            if halves:
+                cells.append(_cell(halves[name].get(mode)))
         ratio = report["gain"].get(name)
-        table.add_row(
-            name,
-            "" if off is None else f"{off:.2f}",
-            "" if on is None else f"{on:.2f}",
-            "" if ratio is None else f"{ratio:.2f}x",
-        )
+        table.add_row(*cells, "" if ratio is None else f"{ratio:.2f}x")
     return table
+
+
+def push_curve_table(report: dict[str, Any]):  # type: ignore[no-untyped-def]
+    """A ``rich`` table of the survival curves of a :func:`push_benchmark` report run with
+    ``curve_step``: one row per impulse of the grid, the share surviving per direction and mode
+    ("·" past a curve's end, where no trial survived a smaller impulse)."""
+    from rich.table import Table
+
+    curves = report["curves"]
+    table = Table(title=f"push survival, share of {report['trials']} trials")
+    table.add_column("impulse [N·s]", justify="right")
+    keys = [(name, mode) for name, row in curves.items() for mode in row]
+    for name, mode in keys:
+        table.add_column(f"{name} {mode}", justify="right")
+    longest = max(len(curves[name][mode]["values"]) for name, mode in keys)
+    for k in range(longest):
+        cells = [f"{(k + 1) * report['curve_step']:.2f}"]
+        for name, mode in keys:
+            survived = curves[name][mode]["survived"]
+            cells.append(f"{survived[k]:.0%}" if k < len(survived) else "·")
+        table.add_row(*cells)
+    return table
+
+
+def _cell(value: float | None) -> str:
+    return "" if value is None else f"{value:.2f}"

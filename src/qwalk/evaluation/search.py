@@ -25,12 +25,15 @@ from qwalk.robots import Robot, load_robot
 __all__ = [
     "GROWTH",
     "MODES",
+    "SurvivalCurve",
     "WalkTrial",
     "as_robot",
     "gain",
     "largest_survived",
+    "largest_survived_on_grid",
     "mode_configs",
     "robot_and_params",
+    "survival_curve",
     "walk_trials",
 ]
 
@@ -140,6 +143,11 @@ def largest_survived(
         if value >= limit:
             return lo
         value = min(limit, value * GROWTH)
+    return _bisect(survives, lo, hi, resolution)
+
+
+def _bisect(survives: Callable[[float], bool], lo: float, hi: float, resolution: float) -> float:
+    """Bisect between a value ``lo`` that survives and ``hi`` that does not, to ``resolution``."""
     while hi - lo > resolution:
         middle = 0.5 * (lo + hi)
         if survives(middle):
@@ -147,6 +155,80 @@ def largest_survived(
         else:
             hi = middle
     return lo
+
+
+@dataclass(frozen=True, kw_only=True)
+class SurvivalCurve:
+    """The share of seeded trials that survive each value of a grid (a push's impulse [N·s]).
+
+    Attributes:
+        values: (n,) the grid, ``step``, ``2 step``, ... rising.
+        survived: (n,) share of the trials that survive each value, in [0, 1]. Not monotone in
+            general: on the chaotic boundary a trial may fall at one value and survive a larger.
+        trials: how many trials each share is of.
+    """
+
+    values: tuple[float, ...]
+    survived: tuple[float, ...]
+    trials: int
+
+    def __post_init__(self) -> None:
+        if len(self.values) != len(self.survived):
+            raise QwalkError("a survival curve needs one share per value")
+
+    def first_loss(self) -> int | None:
+        """Index of the first value that a trial does not survive (None: every trial survives
+        every value)."""
+        return next((i for i, share in enumerate(self.survived) if share < 1.0), None)
+
+    def largest_at_least(self, share: float) -> float:
+        """The largest grid value that at least ``share`` of the trials survive (0: none)."""
+        return max(
+            (v for v, s in zip(self.values, self.survived, strict=True) if s >= share), default=0.0
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"values": list(self.values), "survived": list(self.survived)}
+
+
+def survival_curve(
+    trials: list[Callable[[float], bool]], step: float, limit: float
+) -> SurvivalCurve:
+    """Every trial at ``step``, ``2 step``, ... up to ``limit``: the share surviving each value.
+
+    Stops after the first value that no trial survives: beyond it the curve is taken to stay at
+    0, the one assumption of monotonicity here (a trial that survives a larger push after one
+    that felled every trial is possible, and not looked for).
+    """
+    if step <= 0 or limit < step:
+        raise QwalkError(f"need 0 < step <= limit, got step {step}, limit {limit}")
+    values: list[float] = []
+    survived: list[float] = []
+    for k in range(1, math.floor(limit / step + 1e-9) + 1):
+        value = k * step
+        share = sum(trial(value) for trial in trials) / len(trials)
+        values.append(value)
+        survived.append(share)
+        if share == 0.0:
+            break
+    return SurvivalCurve(values=tuple(values), survived=tuple(survived), trials=len(trials))
+
+
+def largest_survived_on_grid(
+    curve: SurvivalCurve, trials: list[Callable[[float], bool]], resolution: float
+) -> float:
+    """The largest value every trial survives, consistent with ``curve`` of the same trials.
+
+    Below the curve's first loss every trial survived every grid value; between the value before
+    it and the loss the value is bisected to ``resolution``. So the figure lies in
+    [value before the first loss, first loss), and the bisection evaluates only values inside
+    that one grid step. The last grid value if no trial was ever lost.
+    """
+    loss = curve.first_loss()
+    if loss is None:
+        return curve.values[-1]
+    lo = curve.values[loss - 1] if loss > 0 else 0.0
+    return _bisect(_all_survive(trials), lo, curve.values[loss], resolution)
 
 
 def _all_survive(trials: list[Callable[[float], bool]]) -> Callable[[float], bool]:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 
 import qwalk.cli.options as options
 
@@ -24,6 +25,15 @@ def register_bench(commands: options.Commands) -> None:
         "--push", action="store_true", help="push recovery and rough ground, stabilizer off and on"
     )
     bench.add_argument("--trials", type=int, default=20, help="seeded trials per push direction")
+    bench.add_argument(
+        "--curve-step",
+        type=float,
+        default=0.25,
+        metavar="N_S",
+        help="impulse step of the push survival curves (--push; default 0.25 N·s; 0: no curves, "
+        "the all-survive search alone, fewer pushes)",
+    )
+    bench.add_argument("--plot", metavar="PNG", help="draw the push survival curves here (--push)")
     bench.add_argument("--rough-trials", type=int, default=3, help="height fields (--push)")
     options.add_stabilizer(bench)
     options.add_json(bench)
@@ -55,15 +65,32 @@ def _run_bench(args: argparse.Namespace) -> int:
 def _bench_push(args: argparse.Namespace) -> int:
     from rich.console import Console
 
+    from qwalk.errors import QwalkError
     from qwalk.evaluation import (
         push_benchmark,
+        push_curve_table,
         push_table,
         rough_ground_benchmark,
         rough_ground_table,
     )
 
+    curve_step = args.curve_step or None
+    if args.plot and curve_step is None:
+        raise QwalkError("--plot draws the survival curves: it needs a --curve-step above 0")
+    if args.plot and not Path(args.plot).parent.is_dir():  # known before the long benchmark
+        raise QwalkError(f"cannot write {args.plot}: its directory does not exist")
     config = options.stabilizer(args)
-    push = push_benchmark(args.robot, stabilizer=config, trials=args.trials, on_progress=_log)
+    push = push_benchmark(
+        args.robot,
+        stabilizer=config,
+        trials=args.trials,
+        curve_step=curve_step,
+        on_progress=_log,
+    )
+    if args.plot:
+        from qwalk.cli.plot import plot_survival_curves
+
+        _log(f"wrote {plot_survival_curves(push, args.plot)}")
     rough = rough_ground_benchmark(
         args.robot, stabilizer=config, trials=args.rough_trials, on_progress=_log
     )
@@ -72,6 +99,8 @@ def _bench_push(args: argparse.Namespace) -> int:
         return 0
     console = Console()
     console.print(push_table(push))
+    if curve_step is not None:
+        console.print(push_curve_table(push))
     console.print(rough_ground_table(rough))
     return 0
 
