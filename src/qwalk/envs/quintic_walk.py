@@ -97,7 +97,7 @@ seed gives the same start. The servo targets start at the noise-free standing po
 | ``camera``                  | str               | "track"    | "track", "fixed", "side"  |
 | ``model``                   | MjModel or None   | None       | the robot on other ground |
 
-The cameras (:data:`CAMERAS`): ``track`` follows the trunk from the front left, ``side`` follows
+The cameras (:data:`CAMERAS`): ``track`` follows the trunk from the front right, ``side`` follows
 it from its right-hand side at the start (the robot walks left to right), ``fixed`` stands still
 and looks at the start area. The floor shows the lines of a RoboCup KidSize field
 (:mod:`qwalk.field`), centre mark at the origin, so that the motion shows in the picture.
@@ -141,7 +141,8 @@ CAMERA_DISTANCE_PER_HEIGHT = 2.0
 CAMERA_ELEVATION = -15.0
 """Elevation of the tracking cameras [deg] (negative: looking down)."""
 CAMERA_AZIMUTH = 135.0
-"""Azimuth of the ``track`` camera [deg] (MuJoCo convention; 135: front left of the robot)."""
+"""Azimuth of the ``track`` camera [deg] (MuJoCo convention: it looks along (cos, sin) of it, so
+135 puts it in front of the robot and to its right, at +x, -y of the start heading)."""
 SIDE_CAMERA_AZIMUTH = 90.0
 """Azimuth of the ``side`` camera [deg]: it looks along +y, so +x runs to the right."""
 FIXED_CAMERA_DISTANCE_PER_HEIGHT = 4.0

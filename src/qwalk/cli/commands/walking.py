@@ -130,7 +130,7 @@ def register_walk(commands: options.Commands) -> None:
     walk.add_argument(
         "--camera",
         choices=VIDEO_CAMERAS,
-        help="track: follows the robot from the front left; fixed: looks at the start area; "
+        help="track: follows the robot from the front right; fixed: looks at the start area; "
         "side: follows from the side (default track)",
     )
     walk.add_argument(
