@@ -31,7 +31,7 @@ def register_bench(commands: options.Commands) -> None:
         default=0.25,
         metavar="N_S",
         help="impulse step of the push survival curves (--push; default 0.25 N·s; 0: no curves, "
-        "the all-survive search alone, fewer pushes)",
+        "the all-survive search alone, about a quarter of the pushes)",
     )
     bench.add_argument("--plot", metavar="PNG", help="draw the push survival curves here (--push)")
     bench.add_argument("--rough-trials", type=int, default=3, help="height fields (--push)")
