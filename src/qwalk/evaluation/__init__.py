@@ -7,10 +7,10 @@ CLI.
 Modules: ``plausibility`` (slip, servo and flight figures of a run from its sensor rows),
 ``runner`` (``TrialRunner``, the simulation of protocol runs, and ``ProtocolConfig``),
 ``protocol`` (the trial protocol, :func:`evaluate`, the skating rule), ``walk`` (one walk with a
-report, :func:`run_walk`), ``check`` (``qwalk robot-check``: what a robot is made of, and
-whether it stands and walks, :func:`check_robot`), ``search`` (what the stabilizer benchmarks
-share), ``push`` (push recovery), ``rough_ground`` (walking over a bumpy height field),
-``tuning`` (the PID gain search).
+report, :func:`run_walk`), ``video`` (its video: size, camera, overlay), ``check`` (``qwalk
+robot-check``: what a robot is made of, and whether it stands and walks, :func:`check_robot`),
+``search`` (what the stabilizer benchmarks share), ``push`` (push recovery), ``rough_ground``
+(walking over a bumpy height field), ``tuning`` (the PID gain search).
 """
 
 from __future__ import annotations
@@ -32,6 +32,7 @@ from qwalk.evaluation.push import (
     PUSH_DIRECTIONS,
     PUSH_DURATION,
     push_benchmark,
+    push_curve_table,
     push_survived,
     push_table,
 )
@@ -71,6 +72,7 @@ __all__ = [
     "make_heightfield_model",
     "plausibility",
     "push_benchmark",
+    "push_curve_table",
     "push_survived",
     "push_table",
     "rough_ground_benchmark",
