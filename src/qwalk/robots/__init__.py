@@ -6,10 +6,11 @@ May import ``qwalk.gait`` and ``qwalk.kinematics`` (to derive what a robot can r
 
 Modules, bottom-up (each imports only those before it): ``servos`` (the servo model:
 ``ServoSpec``, ``ServoModel`` and their build steps), ``build`` (the MjSpec build steps and
-their inputs), ``robot`` (the ``Robot`` type, search-space rules, the final check of every
-loader), ``derive`` (defaults and search ranges from the kinematics), ``urdf`` (the URDF import),
-``registry`` (the built-in robots, ``robot.yaml`` and :func:`load_robot`), ``fingerprint``
-(:func:`model_hash`, what a study records of its robot); ``sensors`` (the
+their inputs), ``perturb`` (perturbed models: ``ModelPerturbation`` ranges, a seeded
+``Perturbation`` and its model), ``robot`` (the ``Robot`` type, search-space rules, the final
+check of every loader), ``derive`` (defaults and search ranges from the kinematics), ``urdf``
+(the URDF import), ``registry`` (the built-in robots, ``robot.yaml`` and :func:`load_robot`),
+``fingerprint`` (:func:`model_hash`, what a study records of its robot); ``sensors`` (the
 plausibility sensors every model gets with its floor: foot contacts and leg actuator forces).
 """
 
@@ -24,6 +25,7 @@ from qwalk.robots.derive import (
     stance_height_limit,
 )
 from qwalk.robots.fingerprint import model_hash
+from qwalk.robots.perturb import ImuError, ModelPerturbation, Perturbation
 from qwalk.robots.registry import list_robots, load_robot, models_dir
 from qwalk.robots.robot import COMMON_SEARCH_SPACE, ROBOT_SEARCH_KEYS, Robot
 from qwalk.robots.sensors import PlausibilitySensors, add_plausibility_sensors
@@ -39,7 +41,10 @@ __all__ = [
     "PRESSURE_CORNERS",
     "ROBOT_SEARCH_KEYS",
     "SERVO_SATURATION_ERROR",
+    "ImuError",
+    "ModelPerturbation",
     "ModelSource",
+    "Perturbation",
     "PlausibilitySensors",
     "Robot",
     "ServoModel",

@@ -20,6 +20,7 @@ from qwalk.gait import WalkParams
 from qwalk.geometry import SIDES
 from qwalk.robots.build import ModelSource, SiteSpec, pressure_sensor_names
 from qwalk.robots.mjcf import load_mjcf_robot
+from qwalk.robots.perturb import ModelPerturbation, parse_perturbation
 from qwalk.robots.robot import ROBOT_SEARCH_KEYS, Robot, finalize_robot, merge_search_space
 from qwalk.robots.servos import parse_control_delay, parse_servos
 from qwalk.robots.urdf import load_urdf_robot
@@ -43,7 +44,14 @@ _YAML_REQUIRED = (
     "ik_seed",
     "search_space",
 )
-_YAML_OPTIONAL = ("default_params", "add_sites", "joint_limits", "servos", "control_delay")
+_YAML_OPTIONAL = (
+    "default_params",
+    "add_sites",
+    "joint_limits",
+    "servos",
+    "control_delay",
+    "perturbation",
+)
 _MODEL_KEYS = ("file", "package", "path", "extra", "distribution", "strip_visual_meshes")
 
 
@@ -158,6 +166,11 @@ def _load(meta_path: Path, *, mjcf: Path | None, builtin: bool) -> Robot:
         default_params=WalkParams.from_dict(dict(meta.get("default_params") or {})),
         search_space=_search_space(meta["search_space"], meta_path),
         model_source=source,
+        perturbation=(
+            parse_perturbation(meta["perturbation"], str(meta_path))
+            if "perturbation" in meta
+            else ModelPerturbation()
+        ),
     )
     return finalize_robot(robot)
 

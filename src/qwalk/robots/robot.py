@@ -32,6 +32,7 @@ from qwalk.robots.build import (
     build_spec,
     compile_spec,
 )
+from qwalk.robots.perturb import ModelPerturbation
 from qwalk.robots.sensors import add_plausibility_sensors
 from qwalk.robots.servos import ServoModel
 from qwalk.terrain import GRASS, Terrain, add_to_spec
@@ -97,6 +98,8 @@ class Robot:
         rated_speeds: Actuated joint -> its servo's no-load speed at the supply voltage [rad/s]
             (``actuator_user[0]`` of the model; joints without a rated speed are left out).
         model_source: How the spec is built (file, stripped meshes, added sites, joint limits).
+        perturbation: The ranges of this robot's perturbed models (``perturbation`` in
+            ``robot.yaml``; issue 14's defaults where absent).
     """
 
     name: str
@@ -119,6 +122,7 @@ class Robot:
     actuator_joints: tuple[str, ...] = ()
     rated_speeds: dict[str, float] = field(default_factory=dict)
     model_source: ModelSource
+    perturbation: ModelPerturbation = field(default_factory=ModelPerturbation)
 
     def __post_init__(self) -> None:
         if set(self.leg_joints) != set(SIDES) or set(self.sole_sites) != set(SIDES):

@@ -265,11 +265,13 @@ def fit_delay_history(spec: mujoco.MjSpec) -> None:
 
     MuJoCo keeps one past control per physics step and silently shortens a delay longer than its
     history, so the history must hold ``delay / timestep`` samples; call this again once the
-    terrain has set the timestep (``compile_spec`` does).
+    terrain has set the timestep (``compile_spec`` does). A longer history is kept (perturbed
+    models of one set share one length, :mod:`qwalk.robots.perturb`).
     """
     for actuator in spec.actuators:
         if actuator.delay > 0.0:
-            actuator.nsample = math.ceil(actuator.delay / spec.option.timestep - 1e-9) + 1
+            needed = math.ceil(actuator.delay / spec.option.timestep - 1e-9) + 1
+            actuator.nsample = max(actuator.nsample, needed)
 
 
 def fill_control_history(model: mujoco.MjModel, data: mujoco.MjData) -> None:

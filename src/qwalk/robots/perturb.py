@@ -1,0 +1,357 @@
+"""Perturbed models: a robot as the real one may differ from its model (issue 14).
+
+:class:`ModelPerturbation` is a robot's set of ranges (a ``perturbation`` entry of ``robot.yaml``;
+these defaults where it is absent); :meth:`ModelPerturbation.sample` draws one
+:class:`Perturbation` from a seed, and :meth:`Perturbation.apply` builds its MuJoCo model from the
+robot's own build steps, so that everything downstream (servo envelope, plausibility figures,
+delay history) follows. What each setting changes in the compiled model:
+
+==========================  =====================================  =================================
+setting                     drawn                                  compiled model
+==========================  =====================================  =================================
+``mass_scale``              one factor per body                    ``body_mass``, ``body_inertia``
+``trunk_com_offset`` [m]    one per axis                           trunk ``body_ipos``
+``payload_share`` [-]       one, times the robot's mass            trunk mass, centre and inertia
+``friction`` [-]            one                                    the floor's sliding friction
+``stall_torque_scale``      one per servo (joint)                  ``actuator_forcerange``,
+                                                                   ``dof_damping`` (τs/ω0)
+``no_load_speed_scale``     one per servo (joint)                  ``dof_damping``,
+                                                                   ``actuator_user[0]``
+``kp_scale``                one per actuator                       ``actuator_gainprm[0]``,
+                                                                   ``actuator_biasprm[1]``
+``latency_ticks``           one whole number                       ``actuator_delay``
+``joint_offset`` [rad]      one per actuator                       ``actuator_biasprm[0]``
+``imu_*``                   per axis                               nothing: the closed loop's
+                                                                   observation (:class:`ImuError`)
+==========================  =====================================  =================================
+
+Servo figures go through :func:`~qwalk.robots.servos.apply_servos` with a servo type per joint,
+so that a weaker servo's force range, back-EMF damping and rated speed agree as in the build; a
+robot without a servo model keeps its actuators' figures. A joint offset is the servo's zero off
+by δ: it holds ``q_target + δ``, which for a position actuator is the bias ``kp δ`` (the force
+range still clips the whole force). The payload sits at the trunk's centre of mass (after its
+offset) as a point mass: a heavier battery or a camera, which the trunk's inertia takes in by the
+parallel-axis rule. Every sample of one set keeps the same control history length (that of
+``latency_ticks``'s upper end), so that their models have one size and ``mujoco.rollout`` can
+step them together.
+
+Joint backlash is not modelled (yet): MuJoCo has no deadband; a free play needs a passive hinge in
+series with each servo, which adds a body and a degree of freedom per joint and so changes the
+layout of ``qpos`` that the robot's build, the IK and the plausibility sensors index.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, field, fields, replace
+from typing import Any, Protocol
+
+import mujoco
+import numpy as np
+
+from qwalk.errors import RobotError
+from qwalk.robots.build import compile_spec
+from qwalk.robots.sensors import add_plausibility_sensors
+from qwalk.robots.servos import CONTROL_PERIOD, ServoModel, ServoSpec, apply_servos
+from qwalk.terrain import GRASS, Terrain, add_to_spec
+
+__all__ = ["ImuError", "ModelPerturbation", "Perturbation", "parse_perturbation"]
+
+Range = tuple[float, float]
+"""(lower, upper) of a uniform draw; lower == upper fixes the value."""
+
+
+class Robot(Protocol):
+    """What a perturbation reads of a robot (a :class:`~qwalk.robots.robot.Robot`)."""
+
+    name: str
+    trunk_body: str
+    sole_sites: dict[str, str]
+    leg_joints: dict[str, tuple[str, ...]]
+
+    @property
+    def servos(self) -> ServoModel | None: ...
+
+    @property
+    def control_delay(self) -> int: ...
+
+    def make_spec(self) -> mujoco.MjSpec: ...
+
+
+@dataclass(frozen=True, kw_only=True)
+class ModelPerturbation:
+    """The ranges a perturbed model is drawn from (uniformly); the defaults are issue 14's.
+
+    Attributes:
+        mass_scale: Factor on each body's mass and inertia [-] (±15 %).
+        trunk_com_offset: Offset of the trunk's centre of mass, per axis [m] (±1 cm).
+        payload_share: Extra point mass at the trunk's centre of mass, as a share of the robot's
+            mass [-] (0-5 %: up to 0.3 kg on the 6.1 kg Wolfgang, a bigger battery).
+        friction: Sliding friction of the floor [-] (0.35-0.8; the grass has 0.5).
+        stall_torque_scale: Factor on each servo's stall torque [-] (-25 %...0: worn gears, a
+            low battery).
+        no_load_speed_scale: Factor on each servo's no-load speed [-] (-20 %...0).
+        kp_scale: Factor on each position servo's gain [-] (±30 %).
+        latency_ticks: Control delay added to the robot's own [8 ms ticks] (0-2, whole numbers).
+        joint_offset: Zero error of each servo [rad] (±1°).
+        imu_tilt_bias: Mounting error of the IMU about its x and y axes [rad] (±1°).
+        imu_gyro_bias: Gyro bias per axis [rad/s] (±0.02).
+        imu_gyro_noise: Gyro white noise, standard deviation per tick [rad/s] (0.01).
+        imu_acc_bias: Accelerometer bias per axis [m/s²] (±0.1).
+        imu_acc_noise: Accelerometer white noise, standard deviation per tick [m/s²] (0.05).
+    """
+
+    mass_scale: Range = (0.85, 1.15)
+    trunk_com_offset: Range = (-0.01, 0.01)
+    payload_share: Range = (0.0, 0.05)
+    friction: Range = (0.35, 0.8)
+    stall_torque_scale: Range = (0.75, 1.0)
+    no_load_speed_scale: Range = (0.8, 1.0)
+    kp_scale: Range = (0.7, 1.3)
+    latency_ticks: Range = (0.0, 2.0)
+    joint_offset: Range = (-math.radians(1.0), math.radians(1.0))
+    imu_tilt_bias: Range = (-math.radians(1.0), math.radians(1.0))
+    imu_gyro_bias: Range = (-0.02, 0.02)
+    imu_gyro_noise: float = 0.01
+    imu_acc_bias: Range = (-0.1, 0.1)
+    imu_acc_noise: float = 0.05
+
+    def __post_init__(self) -> None:
+        for item in fields(self):
+            value = getattr(self, item.name)
+            if isinstance(value, tuple):
+                _check_range(item.name, value)
+            elif not value >= 0.0:
+                raise RobotError(f"perturbation {item.name} must be >= 0, got {value}")
+        for name in ("mass_scale", "stall_torque_scale", "no_load_speed_scale", "kp_scale"):
+            if getattr(self, name)[0] <= 0.0:
+                raise RobotError(f"perturbation {name} must stay > 0, got {getattr(self, name)}")
+        if self.payload_share[0] < 0.0 or self.friction[0] < 0.0:
+            raise RobotError("perturbation payload_share and friction must be >= 0")
+        lo, hi = self.latency_ticks
+        if lo < 0.0 or lo != int(lo) or hi != int(hi):
+            raise RobotError(
+                f"perturbation latency_ticks must be whole numbers >= 0, got {self.latency_ticks}"
+            )
+
+    def sample(self, robot: Robot, seed: int | tuple[int, ...]) -> Perturbation:
+        """One perturbed robot, drawn from ``seed`` (the same seed: the same draw).
+
+        Draws go in a fixed order over the model's bodies and actuators, so a seed names one
+        model of one robot; ``(S, i)`` is the i-th model of a set drawn with seed S.
+        """
+        rng = np.random.default_rng(seed)
+        spec = robot.make_spec()
+        bodies = [body.name for body in spec.bodies[1:]]
+        actuated = [actuator.target for actuator in spec.actuators]
+        servos = robot.servos
+        servo_joints = list(servos.joints) if servos else []
+
+        def per_name(names: list[str], bounds: Range) -> dict[str, float]:
+            return {
+                name: float(v)
+                for name, v in zip(names, rng.uniform(*bounds, len(names)), strict=True)
+            }
+
+        latency_lo, latency_hi = self.latency_ticks
+        return Perturbation(
+            seed=seed if isinstance(seed, int) else tuple(seed),
+            mass_scale=per_name(bodies, self.mass_scale),
+            trunk_com_offset=_triple(rng.uniform(*self.trunk_com_offset, 3)),
+            payload_share=float(rng.uniform(*self.payload_share)),
+            friction=float(rng.uniform(*self.friction)),
+            stall_torque_scale=per_name(servo_joints, self.stall_torque_scale),
+            no_load_speed_scale=per_name(servo_joints, self.no_load_speed_scale),
+            kp_scale=per_name(actuated, self.kp_scale),
+            latency_ticks=int(rng.integers(int(latency_lo), int(latency_hi) + 1)),
+            max_latency_ticks=int(latency_hi),
+            joint_offset=per_name(actuated, self.joint_offset),
+            imu=ImuError(
+                tilt_bias=(*rng.uniform(*self.imu_tilt_bias, 2),),  # type: ignore[arg-type]
+                gyro_bias=_triple(rng.uniform(*self.imu_gyro_bias, 3)),
+                gyro_noise=self.imu_gyro_noise,
+                acc_bias=_triple(rng.uniform(*self.imu_acc_bias, 3)),
+                acc_noise=self.imu_acc_noise,
+            ),
+        )
+
+
+def _check_range(name: str, bounds: Range) -> None:
+    if len(bounds) != 2 or not all(math.isfinite(v) for v in bounds):
+        raise RobotError(f"perturbation {name} must be [lower, upper], got {list(bounds)}")
+    if bounds[0] > bounds[1]:
+        raise RobotError(f"perturbation {name}: lower {bounds[0]:g} is above upper {bounds[1]:g}")
+
+
+def _triple(values: np.ndarray) -> tuple[float, float, float]:
+    return (float(values[0]), float(values[1]), float(values[2]))
+
+
+def parse_perturbation(value: Any, where: str) -> ModelPerturbation:
+    """The :class:`ModelPerturbation` of a ``robot.yaml`` ``perturbation`` entry: any of its
+    settings, ranges as ``[lower, upper]`` (the others keep their defaults).
+
+    Raises:
+        RobotError: one line naming the setting (unknown, not numbers, lower above upper).
+    """
+    if not isinstance(value, Mapping):
+        raise RobotError(f"{where}: perturbation must be a mapping of settings")
+    known = {item.name: item for item in fields(ModelPerturbation)}
+    unknown = sorted(set(map(str, value)) - set(known))
+    if unknown:
+        raise RobotError(
+            f"{where}: perturbation has unknown settings {unknown} (settings: {', '.join(known)})"
+        )
+    settings: dict[str, Any] = {}
+    for name, entry in value.items():
+        is_range = isinstance(getattr(ModelPerturbation(), name), tuple)
+        try:
+            settings[name] = (
+                tuple(float(v) for v in entry) if is_range else float(entry)  # type: ignore[union-attr]
+            )
+        except (TypeError, ValueError):
+            shape = "[lower, upper]" if is_range else "a number"
+            raise RobotError(
+                f"{where}: perturbation {name} must be {shape}, got {entry!r}"
+            ) from None
+    try:
+        return ModelPerturbation(**settings)
+    except RobotError as error:
+        raise RobotError(f"{where}: {error}") from None
+
+
+@dataclass(frozen=True, kw_only=True)
+class ImuError:
+    """The IMU of one perturbed robot: a fixed mounting tilt and biases, and white noise.
+
+    Only a closed loop reads the IMU; the open-loop protocol (the optimizer's) is blind to it.
+
+    Attributes:
+        tilt_bias: Rotation of the sensed orientation about the IMU's x and y axes [rad].
+        gyro_bias: [rad/s] per axis, IMU frame.
+        gyro_noise: Standard deviation per tick [rad/s].
+        acc_bias: [m/s²] per axis, IMU frame.
+        acc_noise: Standard deviation per tick [m/s²].
+    """
+
+    tilt_bias: tuple[float, float] = (0.0, 0.0)
+    gyro_bias: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    gyro_noise: float = 0.0
+    acc_bias: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    acc_noise: float = 0.0
+
+    def corrupt(
+        self, observation: Mapping[str, np.ndarray], rng: np.random.Generator
+    ) -> dict[str, np.ndarray]:
+        """``observation`` as this IMU senses it: ``imu_quat`` turned by the tilt (IMU frame),
+        ``gyro`` and ``accelerometer`` with their bias and a fresh draw of noise."""
+        tilt = np.array([1.0, 0.0, 0.0, 0.0])
+        mujoco.mju_quatIntegrate(tilt, np.array([*self.tilt_bias, 0.0]), 1.0)  # rotation vector
+        quat = np.empty(4)
+        mujoco.mju_mulQuat(quat, np.asarray(observation["imu_quat"], dtype=float), tilt)
+        gyro = observation["gyro"] + np.array(self.gyro_bias) + rng.normal(0, self.gyro_noise, 3)
+        acc = observation["accelerometer"] + np.array(self.acc_bias)
+        return {
+            **observation,
+            "imu_quat": quat,
+            "gyro": gyro,
+            "accelerometer": acc + rng.normal(0.0, self.acc_noise, 3),
+        }
+
+
+@dataclass(frozen=True, kw_only=True)
+class Perturbation:
+    """One perturbed robot: the concrete values drawn by :meth:`ModelPerturbation.sample`.
+
+    Attributes (as in :class:`ModelPerturbation`, per name where drawn per body or joint):
+        seed: The seed it was drawn from.
+        max_latency_ticks: The upper end of the set's latency range (sizes the control history).
+        imu: The IMU errors, for a closed loop.
+    """
+
+    seed: int | tuple[int, ...]
+    mass_scale: dict[str, float] = field(default_factory=dict)
+    trunk_com_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    payload_share: float = 0.0
+    friction: float = GRASS.friction[0]
+    stall_torque_scale: dict[str, float] = field(default_factory=dict)
+    no_load_speed_scale: dict[str, float] = field(default_factory=dict)
+    kp_scale: dict[str, float] = field(default_factory=dict)
+    latency_ticks: int = 0
+    max_latency_ticks: int = 0
+    joint_offset: dict[str, float] = field(default_factory=dict)
+    imu: ImuError = field(default_factory=ImuError)
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    def apply(self, robot: Robot, terrain: Terrain = GRASS) -> mujoco.MjModel:
+        """The perturbed robot on ``terrain`` with this draw's floor friction, compiled (the
+        steps of :meth:`Robot.make_model` with the changes of the module docstring)."""
+        spec = robot.make_spec()
+        self.apply_to_spec(spec, robot)
+        add_to_spec(spec, replace(terrain, friction=(self.friction, *terrain.friction[1:])))
+        add_plausibility_sensors(spec, robot.sole_sites, robot.leg_joints)
+        self._size_histories(spec, robot.control_delay)
+        return compile_spec(spec, robot.name)
+
+    def apply_to_spec(self, spec: mujoco.MjSpec, robot: Robot) -> None:
+        """Everything but the floor, in place on ``spec`` (a :meth:`Robot.make_spec`)."""
+        self._inertias(spec, robot.trunk_body)
+        if robot.servos is not None:
+            apply_servos(spec, self._servos(robot.servos))
+        for actuator in spec.actuators:
+            kp = actuator.gainprm[0] * self.kp_scale.get(actuator.target, 1.0)
+            bias = list(actuator.biasprm)
+            if actuator.biastype == mujoco.mjtBias.mjBIAS_AFFINE and bias[1] != 0.0:
+                bias[1] = -kp
+                bias[0] += kp * self.joint_offset.get(actuator.target, 0.0)
+            gain = list(actuator.gainprm)
+            gain[0] = kp
+            actuator.gainprm, actuator.biasprm = gain, bias
+            actuator.delay = (robot.control_delay + self.latency_ticks) * CONTROL_PERIOD
+
+    def _size_histories(self, spec: mujoco.MjSpec, own_ticks: int) -> None:
+        """One history length for the whole set (module docstring), once the terrain has set the
+        timestep."""
+        longest = (own_ticks + self.max_latency_ticks) * CONTROL_PERIOD
+        if longest > 0.0:
+            for actuator in spec.actuators:
+                actuator.nsample = math.ceil(longest / spec.option.timestep - 1e-9) + 1
+
+    def _inertias(self, spec: mujoco.MjSpec, trunk: str) -> None:
+        """Every body's inertial made explicit from the compiled model, then scaled; the trunk's
+        centre moved and the payload added."""
+        model = spec.compile()
+        payload = self.payload_share * float(model.body_subtreemass[0])
+        spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_FALSE
+        for index, body in enumerate(spec.bodies[1:], start=1):
+            scale = self.mass_scale.get(body.name, 1.0)
+            mass = float(model.body_mass[index]) * scale
+            ipos = model.body_ipos[index].copy()
+            iquat = model.body_iquat[index].copy()
+            inertia = model.body_inertia[index] * scale
+            if body.name == trunk:
+                ipos += np.array(self.trunk_com_offset)
+                # A point mass at the centre adds no inertia about it (module docstring).
+                mass += payload
+            body.explicitinertial = True
+            body.fullinertia = [math.nan] * 6  # unset: the principal inertia below holds it
+            body.mass, body.ipos, body.iquat, body.inertia = mass, ipos, iquat, inertia
+
+    def _servos(self, servos: ServoModel) -> ServoModel:
+        """The robot's servo model with a type of its own per joint, scaled by this draw."""
+        types, joints = {}, {}
+        for joint, kind in servos.joints.items():
+            figures = servos.types[kind]
+            name = f"{kind}@{joint}"
+            types[name] = ServoSpec(
+                name=name,
+                stall_torque=figures.stall_torque * self.stall_torque_scale.get(joint, 1.0),
+                no_load_speed=figures.no_load_speed * self.no_load_speed_scale.get(joint, 1.0),
+                voltage=figures.voltage,
+                source=figures.source,
+            )
+            joints[joint] = name
+        return replace(servos, types=types, joints=joints)
