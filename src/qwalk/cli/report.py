@@ -9,7 +9,7 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
-from qwalk.evaluation import DIRECTIONS, EvaluationResult, RunRecord
+from qwalk.evaluation import DIRECTIONS, EvaluationResult, RobustResult, RunRecord
 from qwalk.optimize import TABLE2, StudyConfig
 from qwalk.optimize import Progress as StudyProgress
 from qwalk.robots import Robot
@@ -69,6 +69,27 @@ def evaluation_table(robot: Robot, result: EvaluationResult) -> Table:
     status = "standing" if result.standing else result.reason
     table.caption = (
         f"{status}; {result.sim_seconds:.0f} s simulated in {result.wall_seconds:.1f} s wall"
+    )
+    return table
+
+
+def robust_table(robot: Robot, result: RobustResult) -> Table:
+    """Per direction (and f): the nominal speed and the perturbed models' mean, worst and
+    no-fall share."""
+    count = len(result.perturbed)
+    table = Table(
+        title=f"{robot.name}: trial protocol on {count} perturbed models "
+        f"(perturbation seed {result.perturbation_seed})"
+    )
+    for column in ("direction", "nominal", "mean", "worst", "no fall at nominal's best"):
+        table.add_column(column)
+    for name, row in result.stats().items():
+        unit = UNITS.get(name, "")
+        cells = (f"{value:.3f} {unit}".rstrip() for value in (row.nominal, row.mean, row.worst))
+        table.add_row(name, *cells, f"{row.no_fall:.0%}")
+    table.caption = (
+        f"{result.sim_seconds:.0f} s simulated in {result.wall_seconds:.1f} s wall; "
+        f"{result.shared_plans} of {result.plans} walk plans shared between models"
     )
     return table
 

@@ -5,8 +5,10 @@ May import everything below it (``qwalk.envs`` and down); never Optuna, ``qwalk.
 CLI.
 
 Modules: ``plausibility`` (slip, servo and flight figures of a run from its sensor rows),
-``runner`` (``TrialRunner``, the simulation of protocol runs, and ``ProtocolConfig``),
-``protocol`` (the trial protocol, :func:`evaluate`, the skating rule), ``walk`` (one walk with a
+``lockstep`` (simulation as generators: one runner's physics, several in lockstep, their shared
+plans), ``runner`` (``TrialRunner``, the simulation of protocol runs, and ``ProtocolConfig``),
+``protocol`` (the trial protocol, :func:`evaluate`, the skating rule), ``robust`` (the protocol
+on K perturbed models, :func:`evaluate_robust`), ``walk`` (one walk with a
 report, :func:`run_walk`), ``search`` (what the stabilizer benchmarks share), ``push`` (push
 recovery), ``rough_ground`` (walking over a bumpy height field), ``tuning`` (the PID gain search).
 """
@@ -32,6 +34,7 @@ from qwalk.evaluation.push import (
     push_survived,
     push_table,
 )
+from qwalk.evaluation.robust import DirectionStats, RobustResult, evaluate_robust
 from qwalk.evaluation.rough_ground import (
     FIELD_EXTENT,
     FIELD_RESOLUTION,
@@ -56,12 +59,15 @@ __all__ = [
     "PUSH_COMMAND",
     "PUSH_DIRECTIONS",
     "PUSH_DURATION",
+    "DirectionStats",
     "EvaluationResult",
     "Plausibility",
     "ProtocolConfig",
+    "RobustResult",
     "RunRecord",
     "WalkReport",
     "evaluate",
+    "evaluate_robust",
     "grass_heightfield",
     "make_heightfield_model",
     "plausibility",

@@ -27,8 +27,15 @@ import mujoco
 import numpy as np
 
 from qwalk.control import StabilizerConfig
+from qwalk.evaluation.lockstep import SIMULATION_ERRORS, Steps, drive
 from qwalk.evaluation.plausibility import Plausibility
-from qwalk.evaluation.runner import NO_SHORTCUTS, ProtocolConfig, TrialRunner, _RunOutcome
+from qwalk.evaluation.runner import (
+    NO_SHORTCUTS,
+    ProtocolConfig,
+    Shortcuts,
+    TrialRunner,
+    _RunOutcome,
+)
 from qwalk.gait import WalkParams
 from qwalk.robots import Robot, load_robot
 
@@ -145,12 +152,17 @@ def scalarize(max_speeds: dict[str, float]) -> float:
 
 def measure_run(trial: TrialRunner, name: str, speed: float) -> RunRecord:
     """One run of direction ``name`` at ``speed``; a simulation error is a fall, never raised."""
+    return drive(trial, _measure(trial, name, speed))
+
+
+def _measure(trial: TrialRunner, name: str, speed: float) -> Steps[RunRecord]:
+    """:func:`measure_run` as simulation steps (:data:`~qwalk.evaluation.runner.Steps`)."""
     unit = DIRECTIONS[name]
     command = tuple(speed * u for u in unit)
     before = trial.sim_seconds
     try:
-        outcome = trial.run(command)  # type: ignore[arg-type]
-    except (FloatingPointError, mujoco.FatalError) as error:
+        outcome = yield from trial.run_steps(command)  # type: ignore[arg-type]
+    except SIMULATION_ERRORS as error:
         outcome = _RunOutcome(np.zeros(3), 0.0, True, f"diverged: {error}", None)
     outcome = _judge_plausibility(outcome, trial.config, standing=speed == 0.0)
     factor = trial.config.distance_factor
@@ -191,7 +203,7 @@ def _judge_plausibility(
 
 def _climb(
     trial: TrialRunner, name: str, steps: range, runs: list[RunRecord], best: float
-) -> tuple[float, int, bool]:
+) -> Steps[tuple[float, int, bool]]:
     """Run ``steps`` (multiples of the increment) in order under the paper's stopping rule.
 
     Stops at a fall (after which the robot is re-initialised) or when the achieved speed drops
@@ -200,7 +212,7 @@ def _climb(
     increment = trial.config.increments[name]
     best_k = 0
     for k in steps:
-        record = measure_run(trial, name, k * increment)
+        record = yield from _measure(trial, name, k * increment)
         runs.append(record)
         if record.fell:
             trial.fell()
@@ -208,17 +220,18 @@ def _climb(
         if record.achieved < best:
             return best, best_k, True
         best, best_k = record.achieved, k
-        trial.reset_pose()
+        yield from trial.reset_pose_steps()
     return best, best_k, False
 
 
-def _ladder_paper(trial: TrialRunner, name: str, runs: list[RunRecord]) -> float:
+def _ladder_paper(trial: TrialRunner, name: str, runs: list[RunRecord]) -> Steps[float]:
     """The reference's linear ladder: k = 1, 2, ... increments until a fall or no speed gain."""
-    best, _, _ = _climb(trial, name, range(1, trial.config.max_steps_per_direction + 1), runs, 0.0)
+    top = trial.config.max_steps_per_direction
+    best, _, _ = yield from _climb(trial, name, range(1, top + 1), runs, 0.0)
     return best
 
 
-def _ladder_fast(trial: TrialRunner, name: str, runs: list[RunRecord]) -> float:
+def _ladder_fast(trial: TrialRunner, name: str, runs: list[RunRecord]) -> Steps[float]:
     """Coarse-to-fine: climb 1, 1 + FAST_STRIDE, ... increments, then refine the last stride.
 
     The refinement replays the paper's stopping rule inside the stride, so the result agrees with
@@ -228,17 +241,17 @@ def _ladder_fast(trial: TrialRunner, name: str, runs: list[RunRecord]) -> float:
     # The first rung is the paper's first speed: a gait that drifts the wrong way at a slow
     # command scores 0 under the paper's rule, and the ladder must not step over that.
     coarse = range(1, top + 1, FAST_STRIDE)
-    best, best_k, stopped = _climb(trial, name, coarse, runs, 0.0)
+    best, best_k, stopped = yield from _climb(trial, name, coarse, runs, 0.0)
     if stopped and not runs[-1].fell:
-        trial.reset_pose()  # after a fall the next run re-initialises the robot
+        yield from trial.reset_pose_steps()  # after a fall the next run re-initialises the robot
     # The rungs between the best coarse one and the one that stopped the climb; none if the
     # first rung stopped it (running it again would repeat the same run).
     end = (best_k + FAST_STRIDE if best_k else 1) if stopped else top + 1
-    best, _, _ = _climb(trial, name, range(best_k + 1, min(end, top + 1)), runs, best)
+    best, _, _ = yield from _climb(trial, name, range(best_k + 1, min(end, top + 1)), runs, best)
     return best
 
 
-_LADDERS: dict[str, Callable[[TrialRunner, str, list[RunRecord]], float]] = {
+_LADDERS: dict[str, Callable[[TrialRunner, str, list[RunRecord]], Steps[float]]] = {
     "paper": _ladder_paper,
     "fast": _ladder_fast,
 }
@@ -253,31 +266,50 @@ def evaluate(
     seed: int = 0,
     directions: tuple[str, ...] = tuple(DIRECTIONS),
     stabilizer: StabilizerConfig | None = None,
+    model: mujoco.MjModel | None = None,
 ) -> EvaluationResult:
     """Run the trial protocol for one parameter set; the same inputs give the same numbers.
 
-    The optimizer runs it open loop (``stabilizer=None``), as the paper did.
+    The optimizer runs it open loop (``stabilizer=None``), as the paper did. ``model`` replaces
+    ``robot.make_model()`` (a perturbed robot, :meth:`~qwalk.robots.perturb.Perturbation.apply`).
     """
-    if protocol not in _LADDERS:
-        raise ValueError(f"unknown protocol {protocol!r}; choose one of {', '.join(PROTOCOLS)}")
+    check_protocol(protocol)
     robot = load_robot(robot) if isinstance(robot, str) else robot
     config = config or ProtocolConfig()
     start = time.perf_counter()
-    shortcuts = config.shortcuts if protocol == "fast" else NO_SHORTCUTS
-    trial = TrialRunner(robot, params, config, seed, stabilizer, shortcuts)
-    runs: list[RunRecord] = []
-    max_speeds = dict.fromkeys(DIRECTIONS, 0.0)
+    shortcuts = shortcuts_of(protocol, config)
+    trial = TrialRunner(robot, params, config, seed, stabilizer, shortcuts, model=model)
     try:
-        trial.reinitialise()
-        standing = measure_run(trial, "forward", 0.0)
-        standing = replace(standing, direction="standing")
-        runs.append(standing)
-        if not standing.fell:
-            for name in directions:
-                trial.reset_pose()
-                max_speeds[name] = _LADDERS[protocol](trial, name, runs)
+        return drive(trial, protocol_steps(trial, protocol, directions, start))
     finally:
         trial.close()
+
+
+def check_protocol(protocol: str) -> None:
+    if protocol not in _LADDERS:
+        raise ValueError(f"unknown protocol {protocol!r}; choose one of {', '.join(PROTOCOLS)}")
+
+
+def shortcuts_of(protocol: str, config: ProtocolConfig) -> Shortcuts:
+    """What runs of ``protocol`` may cut short: the fast ladder's shortcuts, or none."""
+    return config.shortcuts if protocol == "fast" else NO_SHORTCUTS
+
+
+def protocol_steps(
+    trial: TrialRunner, protocol: str, directions: tuple[str, ...], start: float
+) -> Steps[EvaluationResult]:
+    """The whole protocol on ``trial`` as simulation steps; ``start`` is its wall clock's start
+    (``time.perf_counter``)."""
+    runs: list[RunRecord] = []
+    max_speeds = dict.fromkeys(DIRECTIONS, 0.0)
+    yield from trial.reinitialise_steps()
+    standing = yield from _measure(trial, "forward", 0.0)
+    standing = replace(standing, direction="standing")
+    runs.append(standing)
+    if not standing.fell:
+        for name in directions:
+            yield from trial.reset_pose_steps()
+            max_speeds[name] = yield from _LADDERS[protocol](trial, name, runs)
     return EvaluationResult(
         max_speeds=max_speeds,
         standing=not standing.fell,

@@ -4,7 +4,8 @@
 after every tick; :class:`ProtocolConfig` holds the protocol's numbers. Open loop, a run is
 planned in chunks and simulated with ``mujoco.rollout``; with a stabilizer it steps tick by tick.
 Either way the plausibility sensors' row of every tick is kept
-(:mod:`qwalk.evaluation.plausibility`), so each run carries its plausibility figures.
+(:mod:`qwalk.evaluation.plausibility`), so each run carries its plausibility figures. A run is a
+generator of simulation steps (:mod:`qwalk.evaluation.lockstep`): one runner or several step it.
 """
 
 from __future__ import annotations
@@ -19,10 +20,12 @@ from mujoco import rollout
 from qwalk.control import StabilizerConfig, WalkController
 from qwalk.envs import FALL_HEIGHT_RATIO, FALL_TILT, FallRule
 from qwalk.envs.quintic_walk import QuinticWalkEnv
+from qwalk.evaluation.lockstep import Physics, SharedPlans, Steps, drive
 from qwalk.evaluation.plausibility import Plausibility, RunRows
 from qwalk.gait import WalkParams
 from qwalk.geometry import rotation_z, wrap_angle, yaws
 from qwalk.robots import Robot
+from qwalk.robots.perturb import ImuError
 from qwalk.robots.sensors import PlausibilitySensors
 
 PLAN_CHUNK = 750
@@ -194,16 +197,26 @@ class TrialRunner:
         seed: int,
         stabilizer: StabilizerConfig | None = None,
         shortcuts: Shortcuts = NO_SHORTCUTS,
+        *,
+        model: mujoco.MjModel | None = None,
+        plans: SharedPlans | None = None,
+        imu: ImuError | None = None,
     ) -> None:
+        """``model`` replaces ``robot.make_model()`` (a perturbed robot); ``plans`` shares the
+        open-loop plans with runners in lockstep (:class:`SharedPlans`); ``imu`` corrupts what
+        the closed loop senses (seeded by ``seed``)."""
         self.robot = robot
         self.shortcuts = shortcuts
         self.params = params
         self.config = config
-        self.env = QuinticWalkEnv(robot=robot, control_hz=config.control_hz)
+        self.env = QuinticWalkEnv(robot=robot, control_hz=config.control_hz, model=model)
         self.controller = WalkController(
             robot, params, control_dt=self.env.dt, stabilizer=stabilizer
         )
         self.seed = seed
+        self._plans = plans
+        self._imu = imu
+        self._imu_rng = np.random.default_rng(seed)
         self.sim_seconds = 0.0
         self.engine_us = self.ik_us = self.physics_us = 0.0
         """Wall time of the engine, of the IK and of the physics over all runs so far [µs]."""
@@ -236,6 +249,10 @@ class TrialRunner:
         self._fallen = True
 
     def reinitialise(self) -> None:
+        """:meth:`reinitialise_steps` with this runner's own physics."""
+        drive(self, self.reinitialise_steps())
+
+    def reinitialise_steps(self) -> Steps[None]:
         """Step in the air without gravity, then put the robot down in the pose of the params.
 
         The air steps bring the joints into the walk's own posture for this parameter set, so the
@@ -245,6 +262,8 @@ class TrialRunner:
         env, model = self.env, self.env.model
         obs, _ = env.reset(seed=self.seed, options={"params": self.params})
         self.controller.reset()
+        if self._plans is not None:
+            self._plans.release(self)
         model.opt.gravity[:] = 0.0
         env.place_base(height=AIR_HEIGHT, pitch=self.params.trunk_pitch)
         steps_per_cycle = max(1, round(1.0 / (self.params.freq * env.dt)))
@@ -253,24 +272,32 @@ class TrialRunner:
             env.set_command(*AIR_COMMAND)
             self.controller.stop = cycle == self.config.air_cycles - 1
             if planned:
-                self._simulate(self.controller.plan(steps_per_cycle, AIR_COMMAND)[0])
+                yield self._plan(steps_per_cycle, AIR_COMMAND)[0]
                 continue
             for _ in range(steps_per_cycle):
                 obs, *_ = env.step(self.controller.act(obs))
         self.controller.stop = True
         model.opt.gravity[:] = self._gravity
-        self.reset_pose()
+        yield from self.reset_pose_steps()
 
     def reset_pose(self) -> None:
+        """:meth:`reset_pose_steps` with this runner's own physics."""
+        drive(self, self.reset_pose_steps())
+
+    def reset_pose_steps(self) -> Steps[None]:
         """Put the trunk at (0, 0, trunk_height + drop) pitched by trunk_pitch; keep the joints
         (after a fall: re-initialise instead)."""
         if self._fallen:
-            self.reinitialise()
+            yield from self.reinitialise_steps()
             return
         height = self.params.trunk_height + RESET_HEIGHT_OFFSET
         self.env.place_base(height=height, pitch=self.params.trunk_pitch)
 
     def run(self, command: tuple[float, float, float]) -> _RunOutcome:
+        """:meth:`run_steps` with this runner's own physics."""
+        return drive(self, self.run_steps(command))
+
+    def run_steps(self, command: tuple[float, float, float]) -> Steps[_RunOutcome]:
         """Drive one ramped run (or, with a zero command, the standing test).
 
         The loop talks to MuJoCo directly instead of through ``env.step``: the open-loop
@@ -282,7 +309,7 @@ class TrialRunner:
         all of it), not the stop after it.
         """
         if self._fallen:
-            self.reinitialise()
+            yield from self.reinitialise_steps()
         env, config = self.env, self.config
         data, root = env.data, self._root
         standing = not any(command)
@@ -296,14 +323,17 @@ class TrialRunner:
         self._last_yaw = start_yaw = float(yaws(data.qpos[None, root + 3 : root + 7])[0])
         self._yaw_total = 0.0
         self._time = data.time
-        step = self._step_closed_loop if self.controller.stabilizer else self._step_open_loop
         self._rows.clear()
         tick, ramp_time = 0, 0.0
         for duration, fraction in schedule:
             if fraction == 0.0:
                 self.controller.stop = True
             self._recording = standing or fraction != 0.0
-            ticks, reason = step(tuple(fraction * c for c in command), round(duration / env.dt))
+            piece = (tuple(fraction * c for c in command), round(duration / env.dt))
+            if self.controller.stabilizer:
+                ticks, reason = self._step_closed_loop(*piece)
+            else:
+                ticks, reason = yield from self._step_open_loop(*piece)
             tick += ticks
             if not reason and not standing and fraction != 0.0:
                 ramp_time += duration
@@ -346,7 +376,7 @@ class TrialRunner:
             return config.verdict(figures, slip_margin=shortcuts.early_skating_margin)
         return ""
 
-    def _step_open_loop(self, command: tuple[float, ...], n: int) -> tuple[int, str]:
+    def _step_open_loop(self, command: tuple[float, ...], n: int) -> Steps[tuple[int, str]]:
         """``n`` ticks at ``command``; (ticks run, reason of a fall or "").
 
         Each chunk is planned at once, then simulated by `mujoco.rollout` without a Python step
@@ -357,10 +387,8 @@ class TrialRunner:
         done = 0
         while done < n:
             chunk = min(PLAN_CHUNK, n - done)
-            actions, ik_errors = self.controller.plan(chunk, command)  # type: ignore[arg-type]
-            self.engine_us += self.controller.engine_us * chunk
-            self.ik_us += self.controller.ik_us * chunk
-            states, sensordata = self._simulate(actions)
+            actions, ik_errors = self._plan(chunk, command)  # type: ignore[arg-type]
+            states, sensordata = yield actions
             tick_states = states[0, substeps - 1 :: substeps]
             ticks, reason = self._check(tick_states, ik_errors)
             if self._recording:  # the sensors of each tick's last step (module docstring)
@@ -372,7 +400,18 @@ class TrialRunner:
                 return done, reason
         return done, ""
 
-    def _simulate(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _plan(self, n: int, command: tuple[float, float, float]) -> tuple[np.ndarray, np.ndarray]:
+        """The open-loop plan of the next ``n`` ticks (:meth:`WalkController.plan`), from this
+        runner's controller (its wall time added to the runner's) or the shared plans (which
+        keep their own)."""
+        if self._plans is not None:
+            return self._plans.plan(self, n, command, stop=self.controller.stop)
+        actions, ik_errors = self.controller.plan(n, command)
+        self.engine_us += self.controller.engine_us * n
+        self.ik_us += self.controller.ik_us * n
+        return actions, ik_errors
+
+    def simulate(self, actions: np.ndarray) -> Physics:
         """Step the physics through (ticks, nu) control targets with ``mujoco.rollout``, from the
         state of ``env.data``, which holds the last one afterwards; (states, sensordata) of every
         physics step."""
@@ -395,6 +434,8 @@ class TrialRunner:
         state = self._state
         for done in range(1, n + 1):
             observation = {**env.observation(), "command": command}
+            if self._imu is not None:
+                observation = self._imu.corrupt(observation, self._imu_rng)
             env.data.ctrl[:] = controller.act(observation)
             self.engine_us += controller.engine_us
             self.ik_us += controller.ik_us

@@ -9,7 +9,7 @@ import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, TypeVar
 
 from qwalk.errors import QwalkError
 from qwalk.evaluation import DIRECTIONS
@@ -30,9 +30,12 @@ __all__ = [
     "bench_engine",
     "bench_loop",
     "bench_recipe",
+    "bench_robust",
     "bench_trial",
     "run_bench",
 ]
+
+T = TypeVar("T")
 
 RECIPE_TRIALS = 1500
 """The paper's recipe: 1000 multivariate + 500 independent MOTPE trials."""
@@ -281,12 +284,67 @@ def bench_agreement(robot: str = "wolfgang", trials: int = 200, jobs: int = 2) -
     return {"robot": robot, **figures.to_dict()}
 
 
+ROBUST_MODELS = 8
+"""Perturbed models of the ``robust`` section: issue 14's K."""
+
+
+def bench_robust(robot: str = "wolfgang", count: int = ROBUST_MODELS, seed: int = 0) -> dict:
+    """``qwalk evaluate --robust count`` against a nominal ``qwalk evaluate`` of the same
+    parameters (the robot's committed ``best.yaml``, else its defaults; paper protocol).
+
+    Measured side by side in one process after a warm-up (a robot load and a model build):
+    nominal, robust, nominal again, so that the ratio sets the robust run against the mean of
+    the two nominal ones. Wall and CPU seconds both (the machine is shared), simulated and
+    physics seconds of each, both per simulated second (the perturbed models fall at their own
+    rungs, so they simulate other seconds than the nominal one), and the share of walk plans the
+    models shared.
+    """
+    from qwalk.evaluation import evaluate, evaluate_robust
+    from qwalk.robots import load_robot
+
+    loaded = load_robot(robot)
+    best = STUDIES / robot / "best.yaml"
+    params = WalkParams.from_yaml(best) if best.is_file() else loaded.default_params
+    loaded.make_model()
+    nominal, wall_a, cpu_a = _timed(lambda: evaluate(loaded, params))
+    robust, wall, cpu = _timed(
+        lambda: evaluate_robust(loaded, params, count, perturbation_seed=seed)
+    )
+    _, wall_b, cpu_b = _timed(lambda: evaluate(loaded, params))
+    nominal_wall, nominal_cpu = (wall_a + wall_b) / 2, (cpu_a + cpu_b) / 2
+    return {
+        "robot": robot,
+        "params": str(best) if best.is_file() else "defaults",
+        "models": count,
+        "nominal_wall_s": nominal_wall,
+        "robust_wall_s": wall,
+        "wall_ratio": wall / nominal_wall,
+        "cpu_ratio": cpu / nominal_cpu,
+        "nominal_sim_s": nominal.sim_seconds,
+        "robust_sim_s": robust.sim_seconds,
+        "physics_ratio": robust.physics_seconds / nominal.physics_seconds,
+        "wall_per_sim_s_ratio": wall / robust.sim_seconds / (nominal_wall / nominal.sim_seconds),
+        "cpu_per_sim_s_ratio": cpu / robust.sim_seconds / (nominal_cpu / nominal.sim_seconds),
+        "plans_shared": robust.shared_plans / max(1, robust.plans),
+        "nominal_scalarized": nominal.scalarized,
+        "robust_mean_scalarized": robust.stats()["scalarized"].mean,
+    }
+
+
+def _timed(run: Callable[[], T]) -> tuple[T, float, float]:
+    """(result, wall [s], CPU [s]) of ``run()``."""
+    wall, cpu = time.perf_counter(), time.process_time()
+    result = run()
+    return result, time.perf_counter() - wall, time.process_time() - cpu
+
+
 SECTIONS: dict[str, Callable[..., dict]] = {
     "engine": lambda robot: bench_engine(),
     "loop": lambda robot: bench_loop(robot),
     "trial": lambda robot: bench_trial(robot),
     "recipe": lambda robot: bench_recipe(robot),
     "agreement": lambda robot: bench_agreement(robot),
+    "robust": lambda robot: bench_robust(robot),
 }
 DEFAULT_SECTIONS = ("engine", "loop", "trial", "recipe")
 """What ``qwalk bench`` runs without ``--section``: ``agreement`` needs a study journal."""

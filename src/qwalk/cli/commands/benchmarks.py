@@ -15,7 +15,7 @@ def register_bench(commands: options.Commands) -> None:
     bench.add_argument(
         "--section",
         action="append",
-        help="engine, loop, trial, recipe (default: these four), agreement",
+        help="engine, loop, trial, recipe (default: these four), agreement, robust",
     )
     bench.add_argument(
         "--table", action="store_true", help="markdown table of every committed baseline"

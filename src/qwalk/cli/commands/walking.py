@@ -158,6 +158,19 @@ def register_evaluate(commands: options.Commands) -> None:
     options.add_params(evaluate)
     evaluate.add_argument("--protocol", choices=("paper", "fast"), default="paper")
     evaluate.add_argument("--seed", type=int, default=0)
+    evaluate.add_argument(
+        "--robust",
+        type=int,
+        metavar="K",
+        help="also run the protocol on K perturbed models of the robot (its `perturbation` "
+        "ranges) and report per direction the nominal speed, their mean, worst and no-fall share",
+    )
+    evaluate.add_argument(
+        "--perturbation-seed",
+        type=int,
+        metavar="S",
+        help="seed of the perturbed models (default 0; with --robust)",
+    )
     options.add_stabilizer(evaluate)
     options.add_json(evaluate)
     evaluate.set_defaults(run=_run_evaluate)
@@ -167,6 +180,8 @@ def _run_evaluate(args: argparse.Namespace) -> int:
     from qwalk.cli.report import evaluation_table, plausibility_table
     from qwalk.evaluation import evaluate
 
+    if args.robust is not None or args.perturbation_seed is not None:
+        return _run_evaluate_robust(args)
     robot, params = options.load_params(args)
     result = evaluate(
         robot, params, protocol=args.protocol, seed=args.seed, stabilizer=options.stabilizer(args)
@@ -179,4 +194,30 @@ def _run_evaluate(args: argparse.Namespace) -> int:
     console = Console()
     console.print(evaluation_table(robot, result))
     console.print(plausibility_table(robot, result))
+    return 0
+
+
+def _run_evaluate_robust(args: argparse.Namespace) -> int:
+    from qwalk.cli.report import robust_table
+    from qwalk.errors import ParameterError
+    from qwalk.evaluation import evaluate_robust
+
+    if args.robust is None:
+        raise ParameterError("--perturbation-seed needs --robust K")
+    robot, params = options.load_params(args)
+    result = evaluate_robust(
+        robot,
+        params,
+        args.robust,
+        perturbation_seed=args.perturbation_seed or 0,
+        protocol=args.protocol,
+        seed=args.seed,
+        stabilizer=options.stabilizer(args),
+    )
+    if args.json:
+        print(json.dumps(result.to_dict(), indent=2))
+        return 0
+    from rich.console import Console
+
+    Console().print(robust_table(robot, result))
     return 0

@@ -1,0 +1,213 @@
+"""The trial protocol on K perturbed models of a robot at once (issue 14, robust evaluation).
+
+:func:`evaluate_robust` draws K :class:`~qwalk.robots.perturb.Perturbation` of the robot's
+perturbation set and runs the protocol on the nominal model and on each perturbed one. Open loop,
+the K + 1 protocols run in lockstep, one chunk of simulation each per round: each model follows
+its own ladder (each falls at its own rung), and the runners that share a history of plans share
+their plans (:class:`~qwalk.evaluation.runner.SharedPlans`), so the engine and the IK run once
+per distinct history, not once per model. Each model's physics steps in its own
+``mujoco.rollout`` call from its own ``MjData``: one call over several models and one data would
+lose each model's last constraint warm start, which moves its next chunk by about 1e-12 and can
+flip a fall, so a model's figures would not be those of evaluating it alone.
+
+With a stabilizer each model reads its IMU every tick, through its perturbation's IMU errors; the
+runs then step tick by tick as in :func:`~qwalk.evaluation.protocol.evaluate`.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from qwalk.control import StabilizerConfig
+from qwalk.errors import ParameterError
+from qwalk.evaluation.lockstep import SharedPlans, run_lockstep
+from qwalk.evaluation.protocol import (
+    DIRECTIONS,
+    EvaluationResult,
+    ProtocolConfig,
+    check_protocol,
+    protocol_steps,
+    scalarize,
+    shortcuts_of,
+)
+from qwalk.evaluation.runner import TrialRunner
+from qwalk.gait import WalkParams
+from qwalk.robots import Robot, load_robot
+from qwalk.robots.perturb import Perturbation
+
+__all__ = ["DirectionStats", "RobustResult", "draw_perturbations", "evaluate_robust"]
+
+ATOL_COMMAND = 1e-9
+"""Commanded speeds that differ by less than this are the same rung [m/s, rad/s]."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class DirectionStats:
+    """One direction (or ``scalarized``) over the perturbed models.
+
+    Attributes:
+        nominal: The nominal model's speed [m/s; rad/s for turn].
+        mean: Mean of the perturbed models' speeds.
+        worst: The lowest of them.
+        no_fall: Share of the perturbed models that walked the nominal's best command (or a
+            faster one) without a fall [-]; where the nominal walked no run, the share that walked
+            any. For ``scalarized``: the share that did so in every direction.
+    """
+
+    nominal: float
+    mean: float
+    worst: float
+    no_fall: float
+
+
+@dataclass(frozen=True, kw_only=True)
+class RobustResult:
+    """The protocol on the nominal model and on K perturbed ones."""
+
+    nominal: EvaluationResult
+    perturbed: tuple[EvaluationResult, ...]
+    perturbations: tuple[Perturbation, ...]
+    perturbation_seed: int
+    directions: tuple[str, ...] = tuple(DIRECTIONS)
+    """The directions evaluated."""
+    wall_seconds: float
+    plans: int = 0
+    """Open-loop plans asked for over all models."""
+    shared_plans: int = 0
+    """How many of them were another model's (computed once)."""
+    plan_seconds: float = 0.0
+    """Wall time of the shared plans (engine and IK) over all models [s]; open loop, the
+    models' own ``engine_seconds`` and ``ik_seconds`` are 0."""
+
+    def stats(self) -> dict[str, DirectionStats]:
+        """Per direction evaluated and ``scalarized``: nominal, mean, worst, no-fall share."""
+        rows = {}
+        walked = np.array(
+            [[self._walked(result, name) for name in self.directions] for result in self.perturbed]
+        )
+        for column, name in enumerate(self.directions):
+            speeds = [result.max_speeds[name] for result in self.perturbed]
+            rows[name] = DirectionStats(
+                nominal=self.nominal.max_speeds[name],
+                mean=float(np.mean(speeds)),
+                worst=float(np.min(speeds)),
+                no_fall=float(np.mean(walked[:, column])),
+            )
+        scalarized = [scalarize(result.max_speeds) for result in self.perturbed]
+        rows["scalarized"] = DirectionStats(
+            nominal=self.nominal.scalarized,
+            mean=float(np.mean(scalarized)),
+            worst=float(np.min(scalarized)),
+            no_fall=float(np.mean(np.all(walked, axis=1))),
+        )
+        return rows
+
+    def _walked(self, result: EvaluationResult, name: str) -> bool:
+        best = self.nominal.best_run(name)
+        floor = best.commanded - ATOL_COMMAND if best else 0.0
+        return any(
+            run.direction == name and not run.fell and run.commanded >= floor for run in result.runs
+        )
+
+    @property
+    def sim_seconds(self) -> float:
+        return self.nominal.sim_seconds + sum(result.sim_seconds for result in self.perturbed)
+
+    @property
+    def physics_seconds(self) -> float:
+        return self.nominal.physics_seconds + sum(r.physics_seconds for r in self.perturbed)
+
+    def to_dict(self) -> dict:
+        """The statistics, the run-time figures, and per model its perturbation and result."""
+        return {
+            "stats": {name: vars(row) for name, row in self.stats().items()},
+            "perturbation_seed": self.perturbation_seed,
+            "models": len(self.perturbed),
+            "wall_seconds": self.wall_seconds,
+            "sim_seconds": self.sim_seconds,
+            "physics_seconds": self.physics_seconds,
+            "plans": self.plans,
+            "shared_plans": self.shared_plans,
+            "plan_seconds": self.plan_seconds,
+            "nominal": self.nominal.to_dict(),
+            "perturbed": [
+                {"perturbation": perturbation.to_dict(), "result": result.to_dict()}
+                for perturbation, result in zip(self.perturbations, self.perturbed, strict=True)
+            ],
+        }
+
+
+def draw_perturbations(robot: Robot, count: int, seed: int) -> list[Perturbation]:
+    """The ``count`` perturbations of set ``seed``: the i-th is drawn from seed ``(seed, i)``,
+    so a larger set begins with the models of a smaller one.
+
+    Raises:
+        ParameterError: ``count < 1``.
+    """
+    if count < 1:
+        raise ParameterError(f"a robust evaluation needs at least 1 perturbed model, got {count}")
+    return [robot.perturbation.sample(robot, (seed, index)) for index in range(count)]
+
+
+def evaluate_robust(
+    robot: Robot | str,
+    params: WalkParams,
+    count: int,
+    *,
+    perturbation_seed: int = 0,
+    protocol: str = "paper",
+    config: ProtocolConfig | None = None,
+    seed: int = 0,
+    directions: tuple[str, ...] = tuple(DIRECTIONS),
+    stabilizer: StabilizerConfig | None = None,
+) -> RobustResult:
+    """Run the protocol on the nominal robot and on ``count`` perturbed ones (module docstring).
+
+    Each model's result is that of :func:`~qwalk.evaluation.protocol.evaluate` on its model alone
+    (``seed`` for the start pose of all).
+
+    Raises:
+        ParameterError: ``count < 1``; ValueError: an unknown protocol.
+    """
+    check_protocol(protocol)
+    robot = load_robot(robot) if isinstance(robot, str) else robot
+    perturbations = draw_perturbations(robot, count, perturbation_seed)
+    config = config or ProtocolConfig()
+    start = time.perf_counter()
+    shortcuts = shortcuts_of(protocol, config)
+    plans = SharedPlans() if stabilizer is None else None
+    trials = [TrialRunner(robot, params, config, seed, stabilizer, shortcuts, plans=plans)]
+    for perturbation in perturbations:
+        trials.append(
+            TrialRunner(
+                robot,
+                params,
+                config,
+                seed,
+                stabilizer,
+                shortcuts,
+                model=perturbation.apply(robot),
+                plans=plans,
+                imu=perturbation.imu if stabilizer else None,
+            )
+        )
+    try:
+        steps = [protocol_steps(trial, protocol, directions, start) for trial in trials]
+        results = run_lockstep(trials, steps, plans)
+    finally:
+        for trial in trials:
+            trial.close()
+    return RobustResult(
+        nominal=results[0],
+        perturbed=tuple(results[1:]),
+        perturbations=tuple(perturbations),
+        perturbation_seed=perturbation_seed,
+        directions=directions,
+        wall_seconds=time.perf_counter() - start,
+        plans=plans.plans if plans else 0,
+        shared_plans=plans.shared if plans else 0,
+        plan_seconds=(plans.engine_us + plans.ik_us) / 1e6 if plans else 0.0,
+    )
