@@ -11,8 +11,10 @@ import pytest
 from _cli import one_line_error
 from qwalk.cli.main import main
 from qwalk.errors import ParameterError
+from qwalk.evaluation import DIRECTIONS as ALL_DIRECTIONS
 from qwalk.evaluation import ProtocolConfig, evaluate, evaluate_robust
 from qwalk.evaluation.protocol import EvaluationResult
+from qwalk.evaluation.robust import robust_statistic
 from qwalk.robots import load_robot
 
 WOLFGANG = load_robot("wolfgang")
@@ -76,6 +78,10 @@ def test_each_model_scores_as_if_evaluated_alone(protocol: str) -> None:
     scalarized = [result.scalarized for result in alone]
     assert stats["scalarized"].mean == pytest.approx(np.mean(scalarized), abs=1e-15)
     assert stats["scalarized"].worst == min(scalarized)
+    worst = robust.objectives("worst")
+    assert worst == tuple(min(r.max_speeds[name] for r in alone) for name in ALL_DIRECTIONS)
+    median = robust.scalarized_objective("quantile", 0.5)
+    assert median == pytest.approx(np.quantile(scalarized, 0.5), abs=1e-15)
 
 
 def test_the_set_of_a_seed_is_reproducible_and_grows_by_appending() -> None:
@@ -87,9 +93,11 @@ def test_the_set_of_a_seed_is_reproducible_and_grows_by_appending() -> None:
     assert draw_perturbations(WOLFGANG, 2, seed=3) != four[:2]
 
 
-def test_fewer_than_one_model_is_refused() -> None:
+def test_fewer_than_one_model_and_an_unknown_objective_are_refused() -> None:
     with pytest.raises(ParameterError, match="at least 1 perturbed model, got 0"):
         evaluate_robust(WOLFGANG, WOLFGANG.default_params, 0)
+    with pytest.raises(ParameterError, match="unknown robust objective 'median'"):
+        robust_statistic([1.0], "median", 0.5)
 
 
 def test_cli_bad_robust_input_is_one_line(capsys: pytest.CaptureFixture[str]) -> None:

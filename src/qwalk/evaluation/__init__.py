@@ -34,7 +34,12 @@ from qwalk.evaluation.push import (
     push_survived,
     push_table,
 )
-from qwalk.evaluation.robust import DirectionStats, RobustResult, evaluate_robust
+from qwalk.evaluation.robust import (
+    ROBUST_OBJECTIVES,
+    DirectionStats,
+    RobustResult,
+    evaluate_robust,
+)
 from qwalk.evaluation.rough_ground import (
     FIELD_EXTENT,
     FIELD_RESOLUTION,
@@ -59,6 +64,7 @@ __all__ = [
     "PUSH_COMMAND",
     "PUSH_DIRECTIONS",
     "PUSH_DURATION",
+    "ROBUST_OBJECTIVES",
     "DirectionStats",
     "EvaluationResult",
     "Plausibility",

@@ -38,10 +38,40 @@ from qwalk.gait import WalkParams
 from qwalk.robots import Robot, load_robot
 from qwalk.robots.perturb import Perturbation
 
-__all__ = ["DirectionStats", "RobustResult", "draw_perturbations", "evaluate_robust"]
+__all__ = [
+    "DEFAULT_QUANTILE",
+    "ROBUST_OBJECTIVES",
+    "DirectionStats",
+    "RobustResult",
+    "draw_perturbations",
+    "evaluate_robust",
+    "robust_statistic",
+]
 
 ATOL_COMMAND = 1e-9
 """Commanded speeds that differ by less than this are the same rung [m/s, rad/s]."""
+ROBUST_OBJECTIVES = ("mean", "worst", "quantile")
+"""What a robust study maximizes of the perturbed models' speeds."""
+DEFAULT_QUANTILE = 0.25
+"""The quantile of the ``quantile`` objective: the lower quartile of the models."""
+
+
+def robust_statistic(values: list[float], objective: str, quantile: float) -> float:
+    """The ``objective`` of ``values``: their mean, their minimum, or their ``quantile``
+    (``numpy.quantile``'s linear interpolation between the sorted values).
+
+    Raises:
+        ParameterError: an unknown objective (the message lists the known ones).
+    """
+    if objective == "mean":
+        return float(np.mean(values))
+    if objective == "worst":
+        return float(np.min(values))
+    if objective == "quantile":
+        return float(np.quantile(values, quantile))
+    raise ParameterError(
+        f"unknown robust objective {objective!r}; choose one of {', '.join(ROBUST_OBJECTIVES)}"
+    )
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -104,6 +134,20 @@ class RobustResult:
             no_fall=float(np.mean(np.all(walked, axis=1))),
         )
         return rows
+
+    def objectives(
+        self, objective: str, quantile: float = DEFAULT_QUANTILE
+    ) -> tuple[float, float, float, float]:
+        """Per direction, the :func:`robust_statistic` of the perturbed models' speeds."""
+        return tuple(  # type: ignore[return-value]
+            robust_statistic([r.max_speeds[name] for r in self.perturbed], objective, quantile)
+            for name in DIRECTIONS
+        )
+
+    def scalarized_objective(self, objective: str, quantile: float = DEFAULT_QUANTILE) -> float:
+        """The :func:`robust_statistic` of the perturbed models' scalarized speeds (for mean,
+        the scalarization of :meth:`objectives`; for worst and quantile, the models' own)."""
+        return robust_statistic([r.scalarized for r in self.perturbed], objective, quantile)
 
     def _walked(self, result: EvaluationResult, name: str) -> bool:
         best = self.nominal.best_run(name)

@@ -48,8 +48,11 @@ ERROR_TYPE_ATTR = "error_type"
 """Trial user attribute: the qualified type of that exception (what "the same" compares)."""
 MIXED_ATTR = "mixed"
 """Study user attribute: the stamps of the runs that resumed it with ``--allow-mixed``."""
-COMPARED = ("protocol", "protocol_version", "model_hash")
+COMPARED = ("protocol", "protocol_version", "model_hash", "robustness")
 """The stamp fields a resumed study must agree on; the qwalk version is only recorded."""
+NOMINAL = "nominal"
+"""The ``robustness`` of a study scored on the nominal model alone (and of every study stamped
+before the field existed)."""
 
 
 class MixedStudyError(QwalkError):
@@ -68,19 +71,26 @@ class StudyStamp:
     protocol_version: int
     model_hash: str
     qwalk_version: str
+    robustness: str = NOMINAL
+    """How a trial's objectives come from perturbed models: :data:`NOMINAL`, or e.g. "8
+    models, worst, ranges 1f3a..." (a robust study, ``StudyConfig.robustness``)."""
 
     @classmethod
-    def of(cls, protocol: str, robot: Robot) -> StudyStamp:
+    def of(cls, protocol: str, robot: Robot, robustness: str = NOMINAL) -> StudyStamp:
         return cls(
             protocol=protocol,
             protocol_version=PROTOCOL_VERSION,
             model_hash=model_hash(robot),
             qwalk_version=_qwalk_version(),
+            robustness=robustness,
         )
 
     def differences(self, recorded: dict[str, object]) -> list[str]:
-        """One phrase per compared field that ``recorded`` holds with another value."""
+        """One phrase per compared field that ``recorded`` holds with another value (a stamped
+        study without ``robustness`` was nominal)."""
         ours = asdict(self)
+        if "protocol_version" in recorded:
+            recorded = {"robustness": NOMINAL, **recorded}
         return [
             f"{name.replace('_', ' ')} {_short(recorded[name])} (this run: {_short(ours[name])})"
             for name in COMPARED

@@ -8,12 +8,14 @@ machine, PostgreSQL across machines.
 
 from __future__ import annotations
 
+import hashlib
+import json
 import logging
 import os
 import socket
 import warnings
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import optuna
@@ -25,13 +27,18 @@ from qwalk.errors import QwalkError
 from qwalk.evaluation import (
     DIRECTIONS,
     PROTOCOLS,
+    ROBUST_OBJECTIVES,
     EvaluationResult,
     Plausibility,
+    RobustResult,
     evaluate,
+    evaluate_robust,
     scalarize,
 )
+from qwalk.evaluation.robust import DEFAULT_QUANTILE
 from qwalk.gait import WalkParams
 from qwalk.optimize.integrity import (
+    NOMINAL,
     StudyStamp,
     check_stamp,
 )
@@ -78,6 +85,12 @@ class StudyConfig:
     """Known parameter sets to try first (the reference's --suggest), e.g. a hand-tuned walk."""
     allow_mixed: bool = False
     """Resume a study made with another protocol, protocol version or robot model (recorded)."""
+    robust: int | None = None
+    """Score each trial on this many perturbed models of the robot (None: the nominal model)."""
+    robust_objective: str = "mean"
+    """What of the perturbed models' speeds a robust study maximizes (:data:`ROBUST_OBJECTIVES`)."""
+    robust_quantile: float = DEFAULT_QUANTILE
+    """The quantile of the ``quantile`` objective [-]."""
 
     def __post_init__(self) -> None:
         if self.sampler not in SAMPLERS:
@@ -92,6 +105,15 @@ class StudyConfig:
             raise QwalkError(f"--trials must be at least 1, got {self.trials}")
         if self.jobs < 1:
             raise QwalkError(f"--jobs must be at least 1, got {self.jobs}")
+        if self.robust is not None and self.robust < 1:
+            raise QwalkError(f"--robust needs at least 1 perturbed model, got {self.robust}")
+        if self.robust_objective not in ROBUST_OBJECTIVES:
+            raise QwalkError(
+                f"unknown robust objective {self.robust_objective!r}; "
+                f"choose one of {', '.join(ROBUST_OBJECTIVES)}"
+            )
+        if not 0.0 <= self.robust_quantile <= 1.0:
+            raise QwalkError(f"--robust-quantile must lie in [0, 1], got {self.robust_quantile}")
 
     @property
     def storage_url(self) -> str:
@@ -202,8 +224,22 @@ def create_study(config: StudyConfig, *, worker: int = 0) -> Study:
 def open_study(config: StudyConfig, robot: Robot) -> Study:
     """The study of a config, checked against (or stamped with) its protocol and robot model."""
     study = create_study(config)
-    check_stamp(study, StudyStamp.of(config.protocol, robot), allow_mixed=config.allow_mixed)
+    stamp = StudyStamp.of(config.protocol, robot, robustness(config, robot))
+    check_stamp(study, stamp, allow_mixed=config.allow_mixed)
     return study
+
+
+def robustness(config: StudyConfig, robot: Robot) -> str:
+    """How the study's trials are scored on perturbed models (its stamp's ``robustness``): the
+    model count, the objective and a hash of the robot's perturbation ranges."""
+    if config.robust is None:
+        return NOMINAL
+    ranges = json.dumps(asdict(robot.perturbation), sort_keys=True)
+    digest = hashlib.sha256(ranges.encode()).hexdigest()[:12]
+    objective = config.robust_objective
+    if objective == "quantile":
+        objective = f"quantile {config.robust_quantile:g}"
+    return f"{config.robust} models, {objective}, ranges {digest}"
 
 
 def suggest_params(trial: optuna.Trial, robot: Robot) -> WalkParams:
@@ -219,11 +255,48 @@ def make_objective(robot: Robot, config: StudyConfig) -> Callable[[optuna.Trial]
     def objective(trial: optuna.Trial) -> object:
         trial.set_user_attr(WORKER_ATTR, f"{socket.gethostname()}:{os.getpid()}")
         params = suggest_params(trial, robot)
+        if config.robust is not None:
+            return _robust_objectives(trial, robot, params, config)
         result = evaluate(robot, params, protocol=config.protocol, seed=config.seed)
         _store_details(trial, params, result)
         return result.objectives if config.multi_objective else result.scalarized
 
     return objective
+
+
+def _robust_objectives(
+    trial: optuna.Trial, robot: Robot, params: WalkParams, config: StudyConfig
+) -> object:
+    """A robust trial: the objectives over ``config.robust`` perturbed models drawn from the
+    trial's own seed (its number, recorded), with the nominal model's details as in a nominal
+    study and each model's speeds beside them."""
+    result = evaluate_robust(
+        robot,
+        params,
+        config.robust,  # type: ignore[arg-type]
+        perturbation_seed=trial.number,
+        protocol=config.protocol,
+        seed=config.seed,
+    )
+    _store_details(trial, params, result.nominal)
+    _store_robust(trial, result)
+    objective, quantile = config.robust_objective, config.robust_quantile
+    if config.multi_objective:
+        return result.objectives(objective, quantile)
+    return result.scalarized_objective(objective, quantile)
+
+
+def _store_robust(trial: optuna.Trial, result: RobustResult) -> None:
+    """The perturbed models' figures as user attributes; ``sim_seconds`` and ``wall_seconds``
+    become those of all models."""
+    trial.set_user_attr("perturbation_seed", result.perturbation_seed)
+    trial.set_user_attr("sim_seconds", result.sim_seconds)
+    trial.set_user_attr("wall_seconds", result.wall_seconds)
+    trial.set_user_attr("nominal_scalarized", result.nominal.scalarized)
+    trial.set_user_attr("robust_scalarized", [round(r.scalarized, 4) for r in result.perturbed])
+    for name in DIRECTIONS:
+        speeds = [round(r.max_speeds[name], 4) for r in result.perturbed]
+        trial.set_user_attr(f"robust_{name}_max_speeds", speeds)
 
 
 def _store_details(trial: optuna.Trial, params: WalkParams, result: EvaluationResult) -> None:

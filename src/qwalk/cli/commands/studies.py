@@ -35,6 +35,23 @@ def register_optimize(commands: options.Commands) -> None:
         action="store_true",
         help="resume a study made with another protocol, protocol version or robot model",
     )
+    opt.add_argument(
+        "--robust",
+        type=int,
+        metavar="K",
+        help="score each trial on K perturbed models of the robot (a fresh set per trial)",
+    )
+    opt.add_argument(
+        "--robust-objective",
+        default="mean",
+        help="what of the K models' speeds to maximize: mean, worst, quantile (default mean)",
+    )
+    opt.add_argument(
+        "--robust-quantile",
+        type=float,
+        default=0.25,
+        help="the quantile of --robust-objective quantile (default 0.25)",
+    )
     opt.add_argument("--recipe-multivariate", type=int, default=1000)
     opt.add_argument("--recipe-independent", type=int, default=500)
     opt.add_argument("--heartbeat-interval", type=float, default=10.0, help=argparse.SUPPRESS)
@@ -97,6 +114,9 @@ def _study_config(args: argparse.Namespace):  # type: ignore[no-untyped-def]
         grace_period=args.grace_period,
         enqueue=tuple(_enqueued(args, path) for path in args.enqueue),
         allow_mixed=args.allow_mixed,
+        robust=args.robust,
+        robust_objective=args.robust_objective,
+        robust_quantile=args.robust_quantile,
     )
 
 
