@@ -11,6 +11,8 @@ import numpy as np
 import pytest
 
 from qwalk.errors import RobotError
+from qwalk.evaluation import ProtocolConfig
+from qwalk.evaluation.runner import TrialRunner
 from qwalk.robots import load_robot, models_dir
 from qwalk.robots.perturb import ImuError, ModelPerturbation, Perturbation, parse_perturbation
 
@@ -159,3 +161,24 @@ def test_the_imu_error_biases_tilts_and_adds_noise() -> None:
     assert gyro.mean(axis=0) == pytest.approx([0.01, 0.0, 0.0], abs=3e-4)
     assert gyro.std(axis=0) == pytest.approx([0.001] * 3, rel=0.2)
     assert sensed[0]["accelerometer"] == pytest.approx(observation["accelerometer"])
+
+
+def test_backlash_is_a_limited_passive_hinge_in_series_and_the_robot_still_walks() -> None:
+    play = math.radians(1.0)
+    assert ModelPerturbation().sample(WOLFGANG, 0).backlash == {}, "off by default"
+    drawn = ModelPerturbation(backlash=(0.0, play)).sample(WOLFGANG, 0).backlash
+    legs = [joint for side in ("left", "right") for joint in WOLFGANG.leg_joints[side]]
+    assert set(drawn) == set(legs) and all(0.0 <= v <= play for v in drawn.values())
+    model = Perturbation(seed=0, backlash=dict.fromkeys(legs, play)).apply(WOLFGANG)
+    assert model.nv == NOMINAL.nv + len(legs)
+    knee, hinge = model.joint(JOINT), model.joint(f"{JOINT}_play")
+    assert hinge.bodyid == knee.bodyid and hinge.axis == pytest.approx(knee.axis)
+    assert hinge.range == pytest.approx([-play / 2, play / 2]) and hinge.limited
+    assert model.dof_damping[hinge.dofadr[0]] == 0.0, "the play itself is free"
+    trial = TrialRunner(WOLFGANG, WOLFGANG.default_params, ProtocolConfig(), 0, model=model)
+    try:
+        trial.reinitialise()
+        outcome = trial.run((0.2, 0.0, 0.0))
+    finally:
+        trial.close()
+    assert not outcome.fell and outcome.translation[0] > 1.0

@@ -21,6 +21,7 @@ setting                     drawn                                  compiled mode
                                                                    ``actuator_biasprm[1]``
 ``latency_ticks``           one whole number                       ``actuator_delay``
 ``joint_offset`` [rad]      one per actuator                       ``actuator_biasprm[0]``
+``backlash`` [rad]          one per leg joint (off by default)     a passive hinge ``<joint>_play``
 ``imu_*``                   per axis                               nothing: the closed loop's
                                                                    observation (:class:`ImuError`)
 ==========================  =====================================  =================================
@@ -30,14 +31,19 @@ so that a weaker servo's force range, back-EMF damping and rated speed agree as 
 robot without a servo model keeps its actuators' figures. A joint offset is the servo's zero off
 by δ: it holds ``q_target + δ``, which for a position actuator is the bias ``kp δ`` (the force
 range still clips the whole force). The payload sits at the trunk's centre of mass (after its
-offset) as a point mass: a heavier battery or a camera, which the trunk's inertia takes in by the
-parallel-axis rule. Every sample of one set keeps the same control history length (that of
-``latency_ticks``'s upper end), so that their models have one size and ``mujoco.rollout`` can
-step them together.
+offset) as a point mass (a heavier battery), which adds no inertia about that centre. Every
+sample of one set keeps the same control history length (that of ``latency_ticks``'s upper end)
+and the same joints, so that their models have one size and ``mujoco.rollout`` can step them
+together.
 
-Joint backlash is not modelled (yet): MuJoCo has no deadband; a free play needs a passive hinge in
-series with each servo, which adds a body and a degree of freedom per joint and so changes the
-layout of ``qpos`` that the robot's build, the IK and the plausibility sensors index.
+Backlash is a free play in series with each leg servo: MuJoCo has no deadband, but a body may
+carry several joints, so a passive hinge on the servo joint's body, about the same axis, free
+within ±play/2 and stopped by its limit, lets the link turn that far with the servo still. It
+adds a degree of freedom per leg joint (names, not indices, find the others), its limit
+constraints and a small armature (:data:`PLAY_ARMATURE`). On Wolfgang walking at 0.2 m/s the 12
+hinges cost 64 % more physics per step with 1° of play (29 -> 47 µs) and 20 % with 0.2°, so the
+default range is off; ``backlash: [0.0, 0.01745]`` in ``robot.yaml`` gives issue 14's 0-1°.
+Within one set either every model has the play joints or none does.
 """
 
 from __future__ import annotations
@@ -60,6 +66,11 @@ __all__ = ["ImuError", "ModelPerturbation", "Perturbation", "parse_perturbation"
 
 Range = tuple[float, float]
 """(lower, upper) of a uniform draw; lower == upper fixes the value."""
+PLAY_ARMATURE = 1e-4
+"""Armature of a backlash hinge [kg m²]: about the servo's axis on the servo's body, it has the
+same Jacobian column as the servo joint, so the mass matrix is regular only through the
+armatures (without one, Wolfgang with a 1° play fell at once and stepped 4.6 times slower);
+1e-4 is 0.4 % of Wolfgang's leg servo armature (0.025), a light output stage."""
 
 
 class Robot(Protocol):
@@ -95,6 +106,8 @@ class ModelPerturbation:
         kp_scale: Factor on each position servo's gain [-] (±30 %).
         latency_ticks: Control delay added to the robot's own [8 ms ticks] (0-2, whole numbers).
         joint_offset: Zero error of each servo [rad] (±1°).
+        backlash: Total free play of each leg servo [rad] (off: its cost is in the module
+            docstring; issue 14 asks for 0-1°).
         imu_tilt_bias: Mounting error of the IMU about its x and y axes [rad] (±1°).
         imu_gyro_bias: Gyro bias per axis [rad/s] (±0.02).
         imu_gyro_noise: Gyro white noise, standard deviation per tick [rad/s] (0.01).
@@ -111,6 +124,7 @@ class ModelPerturbation:
     kp_scale: Range = (0.7, 1.3)
     latency_ticks: Range = (0.0, 2.0)
     joint_offset: Range = (-math.radians(1.0), math.radians(1.0))
+    backlash: Range = (0.0, 0.0)
     imu_tilt_bias: Range = (-math.radians(1.0), math.radians(1.0))
     imu_gyro_bias: Range = (-0.02, 0.02)
     imu_gyro_noise: float = 0.01
@@ -127,8 +141,9 @@ class ModelPerturbation:
         for name in ("mass_scale", "stall_torque_scale", "no_load_speed_scale", "kp_scale"):
             if getattr(self, name)[0] <= 0.0:
                 raise RobotError(f"perturbation {name} must stay > 0, got {getattr(self, name)}")
-        if self.payload_share[0] < 0.0 or self.friction[0] < 0.0:
-            raise RobotError("perturbation payload_share and friction must be >= 0")
+        for name in ("payload_share", "friction", "backlash"):
+            if getattr(self, name)[0] < 0.0:
+                raise RobotError(f"perturbation {name} must be >= 0, got {getattr(self, name)}")
         lo, hi = self.latency_ticks
         if lo < 0.0 or lo != int(lo) or hi != int(hi):
             raise RobotError(
@@ -147,6 +162,7 @@ class ModelPerturbation:
         actuated = [actuator.target for actuator in spec.actuators]
         servos = robot.servos
         servo_joints = list(servos.joints) if servos else []
+        legs = [joint for side in ("left", "right") for joint in robot.leg_joints[side]]
 
         def per_name(names: list[str], bounds: Range) -> dict[str, float]:
             return {
@@ -167,6 +183,7 @@ class ModelPerturbation:
             latency_ticks=int(rng.integers(int(latency_lo), int(latency_hi) + 1)),
             max_latency_ticks=int(latency_hi),
             joint_offset=per_name(actuated, self.joint_offset),
+            backlash=per_name(legs, self.backlash) if self.backlash[1] > 0.0 else {},
             imu=ImuError(
                 tilt_bias=(*rng.uniform(*self.imu_tilt_bias, 2),),  # type: ignore[arg-type]
                 gyro_bias=_triple(rng.uniform(*self.imu_gyro_bias, 3)),
@@ -281,6 +298,7 @@ class Perturbation:
     latency_ticks: int = 0
     max_latency_ticks: int = 0
     joint_offset: dict[str, float] = field(default_factory=dict)
+    backlash: dict[str, float] = field(default_factory=dict)
     imu: ImuError = field(default_factory=ImuError)
 
     def to_dict(self) -> dict[str, Any]:
@@ -299,6 +317,7 @@ class Perturbation:
     def apply_to_spec(self, spec: mujoco.MjSpec, robot: Robot) -> None:
         """Everything but the floor, in place on ``spec`` (a :meth:`Robot.make_spec`)."""
         self._inertias(spec, robot.trunk_body)
+        self._add_play(spec)
         if robot.servos is not None:
             apply_servos(spec, self._servos(robot.servos))
         for actuator in spec.actuators:
@@ -311,6 +330,22 @@ class Perturbation:
             gain[0] = kp
             actuator.gainprm, actuator.biasprm = gain, bias
             actuator.delay = (robot.control_delay + self.latency_ticks) * CONTROL_PERIOD
+
+    def _add_play(self, spec: mujoco.MjSpec) -> None:
+        """A passive hinge ``<joint>_play`` in series with each joint of :attr:`backlash`."""
+        # The spec keeps angles in the MJCF's unit (degrees unless compiler angle="radian").
+        scale = math.degrees(1.0) if spec.compiler.degree else 1.0
+        for name, play in self.backlash.items():
+            joint = spec.joint(name)
+            joint.parent.add_joint(
+                name=f"{name}_play",
+                type=mujoco.mjtJoint.mjJNT_HINGE,
+                pos=list(joint.pos),
+                axis=list(joint.axis),
+                range=[-play / 2 * scale, play / 2 * scale],
+                limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+                armature=PLAY_ARMATURE,
+            )
 
     def _size_histories(self, spec: mujoco.MjSpec, own_ticks: int) -> None:
         """One history length for the whole set (module docstring), once the terrain has set the
