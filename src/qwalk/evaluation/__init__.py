@@ -5,9 +5,11 @@ May import everything below it (``qwalk.envs`` and down); never Optuna, ``qwalk.
 CLI.
 
 Modules: ``plausibility`` (slip, servo and flight figures of a run from its sensor rows),
-``runner`` (``TrialRunner``, the simulation of protocol runs, and ``ProtocolConfig``),
-``protocol`` (the trial protocol, :func:`evaluate`, the skating rule), ``walk`` (one walk with a
-report, :func:`run_walk`), ``video`` (its video: size, camera, overlay), ``check`` (``qwalk
+``lockstep`` (simulation as generators: one runner's physics, several in lockstep, their shared
+plans), ``runner`` (``TrialRunner``, the simulation of protocol runs, and ``ProtocolConfig``),
+``protocol`` (the trial protocol, :func:`evaluate`, the skating rule), ``robust`` (the protocol
+on K perturbed models, :func:`evaluate_robust`), ``walk`` (one walk with a report,
+:func:`run_walk`), ``video`` (its video: size, camera, overlay), ``check`` (``qwalk
 robot-check``: what a robot is made of, and whether it stands and walks, :func:`check_robot`),
 ``search`` (what the stabilizer benchmarks share), ``push`` (push recovery), ``rough_ground``
 (walking over a bumpy height field), ``tuning`` (the PID gain search).
@@ -36,6 +38,12 @@ from qwalk.evaluation.push import (
     push_survived,
     push_table,
 )
+from qwalk.evaluation.robust import (
+    ROBUST_OBJECTIVES,
+    DirectionStats,
+    RobustResult,
+    evaluate_robust,
+)
 from qwalk.evaluation.rough_ground import (
     FIELD_EXTENT,
     FIELD_RESOLUTION,
@@ -60,14 +68,18 @@ __all__ = [
     "PUSH_COMMAND",
     "PUSH_DIRECTIONS",
     "PUSH_DURATION",
+    "ROBUST_OBJECTIVES",
+    "DirectionStats",
     "EvaluationResult",
     "Plausibility",
     "ProtocolConfig",
     "RobotCheck",
+    "RobustResult",
     "RunRecord",
     "WalkReport",
     "check_robot",
     "evaluate",
+    "evaluate_robust",
     "grass_heightfield",
     "make_heightfield_model",
     "plausibility",
