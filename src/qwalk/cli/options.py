@@ -66,6 +66,34 @@ def stabilizer(args: argparse.Namespace):  # type: ignore[no-untyped-def]
     return stabilizer_config(args.stabilizer, args.stabilizer_set)
 
 
+def add_max_speed(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--max-speed",
+        nargs=3,
+        type=float,
+        metavar=("VX", "VY", "WZ"),
+        help="cap the protocol's ladders: forward and backward at VX, sideward at VY [m/s], "
+        "turn at WZ [rad/s]; a direction scores at most its cap (default: uncapped)",
+    )
+
+
+def speed_cap(args: argparse.Namespace):  # type: ignore[no-untyped-def]
+    """The :class:`~qwalk.evaluation.SpeedCap` of ``--max-speed`` (None: uncapped)."""
+    from qwalk.evaluation import SpeedCap
+
+    if args.max_speed is None:
+        return None
+    vx, vy, wz = args.max_speed
+    return SpeedCap(vx=vx, vy=vy, wz=wz)
+
+
+def protocol_config(args: argparse.Namespace):  # type: ignore[no-untyped-def]
+    """The protocol's numbers: the paper's, under ``--max-speed``."""
+    from qwalk.evaluation import ProtocolConfig
+
+    return ProtocolConfig(speed_cap=speed_cap(args))
+
+
 def load_params(args: argparse.Namespace):  # type: ignore[no-untyped-def]
     """The robot of ``--robot`` (:func:`robot`) and its parameters: ``--params`` if given, else
     the robot's defaults."""

@@ -26,6 +26,7 @@ from qwalk.evaluation.protocol import (
     EvaluationResult,
     ProtocolConfig,
     RunRecord,
+    SpeedCap,
     evaluate,
     scalarize,
 )
@@ -76,6 +77,7 @@ __all__ = [
     "RobotCheck",
     "RobustResult",
     "RunRecord",
+    "SpeedCap",
     "WalkReport",
     "check_robot",
     "evaluate",

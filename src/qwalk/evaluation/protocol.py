@@ -8,6 +8,8 @@ the achieved speed stops rising; its score is the best achieved speed.
 
 Two searches over speeds are offered: ``paper`` (the linear ladder of the reference) and ``fast``
 (a coarse-to-fine ladder that finds the same highest speed within one increment in fewer runs).
+Either ladder may be capped per axis (:class:`~qwalk.evaluation.runner.SpeedCap`): a capped
+direction climbs no higher than its cap and scores at most the cap.
 
 Nothing in here raises because of the simulation: a diverging run, an unreachable IK target or a
 NaN counts as a fall, and its reason is recorded. So does a run that a real robot could not walk:
@@ -33,6 +35,7 @@ from qwalk.evaluation.runner import (
     NO_SHORTCUTS,
     ProtocolConfig,
     Shortcuts,
+    SpeedCap,
     TrialRunner,
     _RunOutcome,
 )
@@ -48,6 +51,7 @@ __all__ = [
     "EvaluationResult",
     "ProtocolConfig",
     "RunRecord",
+    "SpeedCap",
     "TrialRunner",
     "evaluate",
     "measure_run",
@@ -209,10 +213,9 @@ def _climb(
     Stops at a fall (after which the robot is re-initialised) or when the achieved speed drops
     below the best so far; equal speed goes on. Returns (best speed, its step, whether stopped).
     """
-    increment = trial.config.increments[name]
     best_k = 0
     for k in steps:
-        record = yield from _measure(trial, name, k * increment)
+        record = yield from _measure(trial, name, trial.config.rung(name, k))
         runs.append(record)
         if record.fell:
             trial.fell()
@@ -226,7 +229,7 @@ def _climb(
 
 def _ladder_paper(trial: TrialRunner, name: str, runs: list[RunRecord]) -> Steps[float]:
     """The reference's linear ladder: k = 1, 2, ... increments until a fall or no speed gain."""
-    top = trial.config.max_steps_per_direction
+    top = trial.config.top_rung(name)
     best, _, _ = yield from _climb(trial, name, range(1, top + 1), runs, 0.0)
     return best
 
@@ -237,7 +240,7 @@ def _ladder_fast(trial: TrialRunner, name: str, runs: list[RunRecord]) -> Steps[
     The refinement replays the paper's stopping rule inside the stride, so the result agrees with
     the linear ladder within one increment when achieved speed rises with the command.
     """
-    top = trial.config.max_steps_per_direction
+    top = trial.config.top_rung(name)
     # The first rung is the paper's first speed: a gait that drifts the wrong way at a slow
     # command scores 0 under the paper's rule, and the ladder must not step over that.
     coarse = range(1, top + 1, FAST_STRIDE)
@@ -309,7 +312,8 @@ def protocol_steps(
     if not standing.fell:
         for name in directions:
             yield from trial.reset_pose_steps()
-            max_speeds[name] = yield from _LADDERS[protocol](trial, name, runs)
+            best = yield from _LADDERS[protocol](trial, name, runs)
+            max_speeds[name] = trial.config.capped(name, best)
     return EvaluationResult(
         max_speeds=max_speeds,
         standing=not standing.fell,

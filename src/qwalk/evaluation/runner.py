@@ -10,6 +10,7 @@ generator of simulation steps (:mod:`qwalk.evaluation.lockstep`): one runner or 
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 
@@ -20,6 +21,7 @@ from mujoco import rollout
 from qwalk.control import StabilizerConfig, WalkController
 from qwalk.envs import FALL_HEIGHT_RATIO, FALL_TILT, FallRule
 from qwalk.envs.quintic_walk import QuinticWalkEnv
+from qwalk.errors import ParameterError
 from qwalk.evaluation.lockstep import Physics, SharedPlans, Steps, drive
 from qwalk.evaluation.plausibility import Plausibility, RunRows
 from qwalk.gait import WalkParams
@@ -85,6 +87,52 @@ NO_SHORTCUTS = Shortcuts(
 """The paper's runs: every run goes to its end."""
 
 
+CAP_TOLERANCE = 1e-9
+"""A cap within this many increments above a rung is that rung [-]: 0.2 / 0.05 is 4.000000000000001
+in floating point, and a cap of 0.2 m/s must end the ladder at rung 4, not add a fifth."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class SpeedCap:
+    """The fastest the protocol commands per axis (``--max-speed VX VY WZ``, issue 14 item 5).
+
+    Forward and backward stop at ``vx``, sideward at ``vy``, turn at ``wz``: each ladder climbs
+    its rungs up to the cap, the last rung being the cap itself when it falls between two, and a
+    direction scores at most its cap (a gait that outruns its command at the cap gains nothing).
+
+    Attributes:
+        vx: Forward and backward cap [m/s].
+        vy: Sideward cap [m/s].
+        wz: Turning cap [rad/s].
+    """
+
+    vx: float
+    vy: float
+    wz: float
+
+    def __post_init__(self) -> None:
+        for name in ("vx", "vy", "wz"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0.0):
+                raise ParameterError(f"--max-speed {name} must be a speed above 0, got {value:g}")
+
+    @classmethod
+    def parse(cls, text: str) -> SpeedCap:
+        """The cap of :meth:`__str__`'s text ("VX VY WZ")."""
+        vx, vy, wz = (float(value) for value in text.split())
+        return cls(vx=vx, vy=vy, wz=wz)
+
+    def of(self, direction: str) -> float:
+        """The cap of a protocol direction [m/s; rad/s for turn]."""
+        return {"forward": self.vx, "backward": self.vx, "sideward": self.vy, "turn": self.wz}[
+            direction
+        ]
+
+    def __str__(self) -> str:
+        # repr of a float round-trips, so a stamp compares caps exactly.
+        return f"{self.vx!r} {self.vy!r} {self.wz!r}"
+
+
 @dataclass(frozen=True, kw_only=True)
 class ProtocolConfig:
     """The numbers of the trial protocol; the defaults are the paper's."""
@@ -109,6 +157,9 @@ class ProtocolConfig:
     """|roll| or |pitch| above this is a fall [rad]."""
     max_steps_per_direction: int = 100
     """Upper bound on the ladder length (the reference's 100 iterations)."""
+    speed_cap: SpeedCap | None = None
+    """The fastest command per axis, and the most a direction scores (None: the ladder climbs
+    until the robot stops gaining speed)."""
     ik_error_limit: float = 0.05
     """An IK position error above this counts as a fall [m]. Smaller errors are the legs' reach
     clipping a target (as bio_ik's best effort did in the reference); the robot walks on."""
@@ -144,6 +195,23 @@ class ProtocolConfig:
     @property
     def ramp_seconds(self) -> float:
         return sum(duration for duration, _ in self.ramp)
+
+    def top_rung(self, direction: str) -> int:
+        """The last rung of ``direction``'s ladder: :attr:`max_steps_per_direction`, or under a
+        cap the first rung at or above it (that rung commands the cap itself, :meth:`rung`)."""
+        if self.speed_cap is None:
+            return self.max_steps_per_direction
+        steps = self.speed_cap.of(direction) / self.increments[direction]
+        return max(1, min(self.max_steps_per_direction, math.ceil(steps - CAP_TOLERANCE)))
+
+    def rung(self, direction: str, k: int) -> float:
+        """The commanded speed of rung ``k`` (k increments, at most the cap) [m/s; rad/s]."""
+        speed = k * self.increments[direction]
+        return speed if self.speed_cap is None else min(speed, self.speed_cap.of(direction))
+
+    def capped(self, direction: str, speed: float) -> float:
+        """``speed`` as the direction scores it: at most its cap."""
+        return speed if self.speed_cap is None else min(speed, self.speed_cap.of(direction))
 
     def verdict(
         self, figures: Plausibility, *, slip_margin: float = 1.0, standing: bool = False

@@ -1,8 +1,8 @@
 """What keeps a study one experiment: its stamp, and the stop on a trial that always fails.
 
-A study records the protocol, the protocol version and the robot model's hash it was made with
-(and the qwalk version), as study user attributes. Resuming it with another protocol, version or
-model would mix trials scored two ways in one Pareto front, so it is refused unless the run
+A study records the protocol, the protocol version, the robot model's hash, its robustness and
+its speed cap (and the qwalk version), as study user attributes. Resuming it with another of
+them would mix trials scored two ways in one Pareto front, so it is refused unless the run
 allows it (``--allow-mixed``), which the study then records. A study from before the stamp gets
 it recorded on its first resume, with a warning.
 
@@ -23,7 +23,7 @@ from optuna.study import Study
 from optuna.trial import FrozenTrial, TrialState
 
 from qwalk.errors import QwalkError, StudyWarning
-from qwalk.evaluation import PROTOCOL_VERSION
+from qwalk.evaluation import PROTOCOL_VERSION, SpeedCap
 from qwalk.robots import Robot, model_hash
 
 __all__ = [
@@ -31,6 +31,7 @@ __all__ = [
     "ERROR_TYPE_ATTR",
     "FAIL_FAST_TRIALS",
     "MIXED_ATTR",
+    "NO_CAP",
     "MixedStudyError",
     "RepeatedFailureError",
     "StudyStamp",
@@ -38,6 +39,7 @@ __all__ = [
     "raise_on_repeated_failure",
     "recording_errors",
     "repeated_failure",
+    "study_speed_cap",
 ]
 
 FAIL_FAST_TRIALS = 10
@@ -48,15 +50,19 @@ ERROR_TYPE_ATTR = "error_type"
 """Trial user attribute: the qualified type of that exception (what "the same" compares)."""
 MIXED_ATTR = "mixed"
 """Study user attribute: the stamps of the runs that resumed it with ``--allow-mixed``."""
-COMPARED = ("protocol", "protocol_version", "model_hash", "robustness")
+COMPARED = ("protocol", "protocol_version", "model_hash", "robustness", "speed_cap")
 """The stamp fields a resumed study must agree on; the qwalk version is only recorded."""
 NOMINAL = "nominal"
 """The ``robustness`` of a study scored on the nominal model alone (and of every study stamped
 before the field existed)."""
+NO_CAP = "none"
+"""The ``speed_cap`` of a study whose ladders climb uncapped (and of every study stamped before
+the field existed)."""
 
 
 class MixedStudyError(QwalkError):
-    """A study would be resumed with another protocol, protocol version or robot model."""
+    """A study would be resumed with another protocol, protocol version, robot model,
+    robustness or speed cap."""
 
 
 class RepeatedFailureError(QwalkError):
@@ -74,28 +80,45 @@ class StudyStamp:
     robustness: str = NOMINAL
     """How a trial's objectives come from perturbed models: :data:`NOMINAL`, or e.g. "8
     models, worst, ranges 1f3a..." (a robust study, ``StudyConfig.robustness``)."""
+    speed_cap: str = NO_CAP
+    """The protocol's speed cap as "VX VY WZ" (:class:`~qwalk.evaluation.SpeedCap`), or
+    :data:`NO_CAP`."""
 
     @classmethod
-    def of(cls, protocol: str, robot: Robot, robustness: str = NOMINAL) -> StudyStamp:
+    def of(
+        cls,
+        protocol: str,
+        robot: Robot,
+        robustness: str = NOMINAL,
+        speed_cap: SpeedCap | None = None,
+    ) -> StudyStamp:
         return cls(
             protocol=protocol,
             protocol_version=PROTOCOL_VERSION,
             model_hash=model_hash(robot),
             qwalk_version=_qwalk_version(),
             robustness=robustness,
+            speed_cap=NO_CAP if speed_cap is None else str(speed_cap),
         )
 
     def differences(self, recorded: dict[str, object]) -> list[str]:
         """One phrase per compared field that ``recorded`` holds with another value (a stamped
-        study without ``robustness`` was nominal)."""
+        study without ``robustness`` was nominal, one without ``speed_cap`` uncapped)."""
         ours = asdict(self)
         if "protocol_version" in recorded:
-            recorded = {"robustness": NOMINAL, **recorded}
+            recorded = {"robustness": NOMINAL, "speed_cap": NO_CAP, **recorded}
         return [
             f"{name.replace('_', ' ')} {_short(recorded[name])} (this run: {_short(ours[name])})"
             for name in COMPARED
             if name in recorded and recorded[name] != ours[name]
         ]
+
+
+def study_speed_cap(study: Study) -> SpeedCap | None:
+    """The speed cap a study's trials were scored under (None: uncapped, or stamped before
+    studies recorded one)."""
+    recorded = str(study.user_attrs.get("speed_cap", NO_CAP))
+    return None if recorded == NO_CAP else SpeedCap.parse(recorded)
 
 
 def _qwalk_version() -> str:
@@ -115,8 +138,8 @@ def check_stamp(study: Study, stamp: StudyStamp, *, allow_mixed: bool = False) -
     """Refuse to resume ``study`` with another stamp, or record this run's stamp on it.
 
     Raises:
-        MixedStudyError: the study was made with another protocol, protocol version or model
-            (one line naming what differs), and ``allow_mixed`` is off.
+        MixedStudyError: the study was made with another protocol, protocol version, model,
+            robustness or speed cap (one line naming what differs), and ``allow_mixed`` is off.
     """
     recorded = study.user_attrs
     differences = stamp.differences(recorded)

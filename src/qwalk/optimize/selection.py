@@ -5,7 +5,8 @@ backwards and sideways can top it (on Wolfgang a study's best were such). A walk
 field must walk in all four directions, and a study scored with the fast ladder is re-scored
 with the paper's. So: the :data:`CANDIDATES` best Pareto trials by scalarization among those
 that walk every way (all of them if none does), re-evaluated under the paper's ladder, and of
-those the best that still walks every way (by the paper's scalarization).
+those the best that still walks every way (by the paper's scalarization). A capped study's
+candidates are re-evaluated under its cap.
 """
 
 from __future__ import annotations
@@ -16,8 +17,9 @@ from optuna.study import Study
 from optuna.trial import FrozenTrial, TrialState
 
 from qwalk.errors import QwalkError
-from qwalk.evaluation import DIRECTIONS, EvaluationResult, evaluate
+from qwalk.evaluation import DIRECTIONS, EvaluationResult, ProtocolConfig, evaluate
 from qwalk.gait import WalkParams
+from qwalk.optimize.integrity import study_speed_cap
 from qwalk.optimize.study import N_OBJECTIVES, trial_params, trial_scalarized
 from qwalk.robots import Robot
 
@@ -71,9 +73,10 @@ def candidate_trials(study: Study, limit: int = CANDIDATES) -> list[FrozenTrial]
 def select_best(study: Study, robot: Robot, limit: int = CANDIDATES) -> Selection:
     """The best of :func:`candidate_trials` under the paper's protocol (see the module)."""
     scored = []
+    config = ProtocolConfig(speed_cap=study_speed_cap(study))
     for trial in candidate_trials(study, limit):
         params = trial_params(trial, robot)
-        result = evaluate(robot, params, protocol="paper")
+        result = evaluate(robot, params, protocol="paper", config=config)
         scored.append(Selection(trial=trial, params=params, result=result))
     # The same rule again on the evaluation: a candidate that walked every way in its study may
     # not under today's model (a gait that skated forward before the contact held).

@@ -30,7 +30,9 @@ from qwalk.evaluation import (
     ROBUST_OBJECTIVES,
     EvaluationResult,
     Plausibility,
+    ProtocolConfig,
     RobustResult,
+    SpeedCap,
     evaluate,
     evaluate_robust,
     scalarize,
@@ -58,6 +60,8 @@ RECIPE_INDEPENDENT_TRIALS = 500
 
 WORKER_ATTR = "worker"
 """User attribute holding "host:pid" of the process that runs a trial."""
+SPEED_CAP_ATTR = "speed_cap"
+"""User attribute of a capped trial: its cap [vx, vy, wz] (absent: uncapped)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -91,6 +95,9 @@ class StudyConfig:
     """What of the perturbed models' speeds a robust study maximizes (:data:`ROBUST_OBJECTIVES`)."""
     robust_quantile: float = DEFAULT_QUANTILE
     """The quantile of the ``quantile`` objective [-]."""
+    max_speed: SpeedCap | None = None
+    """Cap of the protocol's ladders (``--max-speed``): the most robust gait at the speeds a team
+    will use rather than the fastest (None: uncapped)."""
 
     def __post_init__(self) -> None:
         if self.sampler not in SAMPLERS:
@@ -126,6 +133,11 @@ class StudyConfig:
     @property
     def multi_objective(self) -> bool:
         return self.sampler in MULTI_OBJECTIVE_SAMPLERS
+
+    @property
+    def protocol_config(self) -> ProtocolConfig:
+        """The protocol's numbers for this study's trials: the paper's, under its cap."""
+        return ProtocolConfig(speed_cap=self.max_speed)
 
 
 def make_sampler(config: StudyConfig, *, worker: int = 0) -> BaseSampler:
@@ -224,7 +236,7 @@ def create_study(config: StudyConfig, *, worker: int = 0) -> Study:
 def open_study(config: StudyConfig, robot: Robot) -> Study:
     """The study of a config, checked against (or stamped with) its protocol and robot model."""
     study = create_study(config)
-    stamp = StudyStamp.of(config.protocol, robot, robustness(config, robot))
+    stamp = StudyStamp.of(config.protocol, robot, robustness(config, robot), config.max_speed)
     check_stamp(study, stamp, allow_mixed=config.allow_mixed)
     return study
 
@@ -255,9 +267,18 @@ def make_objective(robot: Robot, config: StudyConfig) -> Callable[[optuna.Trial]
     def objective(trial: optuna.Trial) -> object:
         trial.set_user_attr(WORKER_ATTR, f"{socket.gethostname()}:{os.getpid()}")
         params = suggest_params(trial, robot)
+        if config.max_speed is not None:
+            cap = config.max_speed
+            trial.set_user_attr(SPEED_CAP_ATTR, [cap.vx, cap.vy, cap.wz])
         if config.robust is not None:
             return _robust_objectives(trial, robot, params, config)
-        result = evaluate(robot, params, protocol=config.protocol, seed=config.seed)
+        result = evaluate(
+            robot,
+            params,
+            protocol=config.protocol,
+            config=config.protocol_config,
+            seed=config.seed,
+        )
         _store_details(trial, params, result)
         return result.objectives if config.multi_objective else result.scalarized
 
@@ -276,6 +297,7 @@ def _robust_objectives(
         config.robust,  # type: ignore[arg-type]
         perturbation_seed=trial.number,
         protocol=config.protocol,
+        config=config.protocol_config,
         seed=config.seed,
     )
     _store_details(trial, params, result.nominal)

@@ -212,6 +212,7 @@ def register_evaluate(commands: options.Commands) -> None:
         metavar="S",
         help="seed of the perturbed models (default 0; with --robust)",
     )
+    options.add_max_speed(evaluate)
     options.add_stabilizer(evaluate)
     options.add_json(evaluate)
     evaluate.set_defaults(run=_run_evaluate)
@@ -225,7 +226,12 @@ def _run_evaluate(args: argparse.Namespace) -> int:
         return _run_evaluate_robust(args)
     robot, params = options.load_params(args)
     result = evaluate(
-        robot, params, protocol=args.protocol, seed=args.seed, stabilizer=options.stabilizer(args)
+        robot,
+        params,
+        protocol=args.protocol,
+        config=options.protocol_config(args),
+        seed=args.seed,
+        stabilizer=options.stabilizer(args),
     )
     if args.json:
         print(json.dumps(result.to_dict(), indent=2))
@@ -252,6 +258,7 @@ def _run_evaluate_robust(args: argparse.Namespace) -> int:
         args.robust,
         perturbation_seed=args.perturbation_seed or 0,
         protocol=args.protocol,
+        config=options.protocol_config(args),
         seed=args.seed,
         stabilizer=options.stabilizer(args),
     )
