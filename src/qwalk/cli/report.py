@@ -12,6 +12,7 @@ from rich.table import Table
 from qwalk.evaluation import DIRECTIONS, EvaluationResult, RobustResult, RunRecord
 from qwalk.optimize import TABLE2, StudyConfig
 from qwalk.optimize import Progress as StudyProgress
+from qwalk.optimize.transfer import TransferResult
 from qwalk.robots import Robot
 
 UNITS = {"forward": "m/s", "backward": "m/s", "sideward": "m/s", "turn": "rad/s"}
@@ -92,6 +93,57 @@ def robust_table(robot: Robot, result: RobustResult) -> Table:
         f"{result.shared_plans} of {result.plans} walk plans shared between models"
     )
     return table
+
+
+def transfer_table(robot: Robot, results: list[TransferResult]) -> Table:
+    """Per direction (and f), per parameter set: the nominal speed, the share of it the
+    perturbed models kept on average, and the share of them that fell."""
+    first = results[0]
+    seed = first.result.perturbation_seed
+    models = f"held-out set {seed}" if seed is not None else "the ends of the ranges"
+    table = Table(
+        title=f"{robot.name}: transfer to {len(first.labels)} perturbed models ({models})"
+    )
+    table.add_column("direction")
+    for index in range(1, len(results) + 1):
+        for column in ("nominal", "kept", "falls"):
+            table.add_column(f"{column} [{index}]")
+    for name in (*DIRECTIONS, "scalarized"):
+        cells = []
+        for result in results:
+            row = result.rows()[name]
+            cells += [f"{row.nominal:.3f} {UNITS.get(name, '')}".rstrip(), _share(row.kept)]
+            cells.append(f"{row.falls:.0%}")
+        table.add_row(name, *cells)
+    sets = "; ".join(f"[{index}] {result.params}" for index, result in enumerate(results, 1))
+    table.caption = (
+        f"{sets}. kept = perturbed models' mean / nominal; falls = share of the models that did "
+        "not walk the nominal's best command (scalarized: in some direction)"
+    )
+    return table
+
+
+def breakdown_table(robot: Robot, result: TransferResult) -> Table:
+    """Per perturbed model of one parameter set: the share kept of each direction and of f, and
+    where the model fell short of the nominal's best command, what ended its ladder."""
+    table = Table(title=f"{robot.name}: {result.params} per perturbed model")
+    for column in ("model", *DIRECTIONS, "scalarized"):
+        table.add_column(column)
+    for row in result.model_rows():
+        cells = [
+            f"{_share(row.kept[name])} {row.why.get(name, '')}".rstrip() for name in DIRECTIONS
+        ]
+        cells.append(f"{_share(row.kept['scalarized'])}{' fell' if row.fell['scalarized'] else ''}")
+        table.add_row(row.label, *cells)
+    table.caption = (
+        "speed over the nominal's; a model short of the nominal's best command shows what ended "
+        "its ladder (slower: no fall, the speed stopped rising)"
+    )
+    return table
+
+
+def _share(value: float | None) -> str:
+    return "-" if value is None else f"{value:.0%}"
 
 
 def plausibility_table(robot: Robot, result: EvaluationResult) -> Table:

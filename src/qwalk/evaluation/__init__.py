@@ -43,6 +43,7 @@ from qwalk.evaluation.robust import (
     ROBUST_OBJECTIVES,
     DirectionStats,
     RobustResult,
+    evaluate_perturbed,
     evaluate_robust,
 )
 from qwalk.evaluation.rough_ground import (
@@ -81,6 +82,7 @@ __all__ = [
     "WalkReport",
     "check_robot",
     "evaluate",
+    "evaluate_perturbed",
     "evaluate_robust",
     "grass_heightfield",
     "make_heightfield_model",

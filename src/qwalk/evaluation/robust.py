@@ -17,6 +17,7 @@ runs then step tick by tick as in :func:`~qwalk.evaluation.protocol.evaluate`.
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -44,6 +45,7 @@ __all__ = [
     "DirectionStats",
     "RobustResult",
     "draw_perturbations",
+    "evaluate_perturbed",
     "evaluate_robust",
     "robust_statistic",
 ]
@@ -100,7 +102,8 @@ class RobustResult:
     nominal: EvaluationResult
     perturbed: tuple[EvaluationResult, ...]
     perturbations: tuple[Perturbation, ...]
-    perturbation_seed: int
+    perturbation_seed: int | None
+    """The seed the perturbations were drawn with (None: given, e.g. the ends of the ranges)."""
     directions: tuple[str, ...] = tuple(DIRECTIONS)
     """The directions evaluated."""
     wall_seconds: float
@@ -116,7 +119,7 @@ class RobustResult:
         """Per direction evaluated and ``scalarized``: nominal, mean, worst, no-fall share."""
         rows = {}
         walked = np.array(
-            [[self._walked(result, name) for name in self.directions] for result in self.perturbed]
+            [[self.walked(result, name) for name in self.directions] for result in self.perturbed]
         )
         for column, name in enumerate(self.directions):
             speeds = [result.max_speeds[name] for result in self.perturbed]
@@ -149,7 +152,9 @@ class RobustResult:
         the scalarization of :meth:`objectives`; for worst and quantile, the models' own)."""
         return robust_statistic([r.scalarized for r in self.perturbed], objective, quantile)
 
-    def _walked(self, result: EvaluationResult, name: str) -> bool:
+    def walked(self, result: EvaluationResult, name: str) -> bool:
+        """Whether a perturbed model's ``result`` walked the nominal's best command of direction
+        ``name`` (or a faster one) without a fall; where the nominal walked none, any."""
         best = self.nominal.best_run(name)
         floor = best.commanded - ATOL_COMMAND if best else 0.0
         return any(
@@ -218,7 +223,40 @@ def evaluate_robust(
     """
     check_protocol(protocol)
     robot = load_robot(robot) if isinstance(robot, str) else robot
-    perturbations = draw_perturbations(robot, count, perturbation_seed)
+    return evaluate_perturbed(
+        robot,
+        params,
+        draw_perturbations(robot, count, perturbation_seed),
+        perturbation_seed=perturbation_seed,
+        protocol=protocol,
+        config=config,
+        seed=seed,
+        directions=directions,
+        stabilizer=stabilizer,
+    )
+
+
+def evaluate_perturbed(
+    robot: Robot,
+    params: WalkParams,
+    perturbations: Sequence[Perturbation],
+    *,
+    perturbation_seed: int | None = None,
+    protocol: str = "paper",
+    config: ProtocolConfig | None = None,
+    seed: int = 0,
+    directions: tuple[str, ...] = tuple(DIRECTIONS),
+    stabilizer: StabilizerConfig | None = None,
+) -> RobustResult:
+    """:func:`evaluate_robust` on given perturbations (``perturbation_seed``: the seed they were
+    drawn with, if they were).
+
+    Raises:
+        ParameterError: no perturbation; ValueError: an unknown protocol.
+    """
+    check_protocol(protocol)
+    if not perturbations:
+        raise ParameterError("a robust evaluation needs at least 1 perturbed model, got 0")
     config = config or ProtocolConfig()
     start = time.perf_counter()
     shortcuts = shortcuts_of(protocol, config)

@@ -157,12 +157,7 @@ class ModelPerturbation:
         model of one robot; ``(S, i)`` is the i-th model of a set drawn with seed S.
         """
         rng = np.random.default_rng(seed)
-        spec = robot.make_spec()
-        bodies = [body.name for body in spec.bodies[1:]]
-        actuated = [actuator.target for actuator in spec.actuators]
-        servos = robot.servos
-        servo_joints = list(servos.joints) if servos else []
-        legs = [joint for side in ("left", "right") for joint in robot.leg_joints[side]]
+        names = _Names.of(robot)
 
         def per_name(names: list[str], bounds: Range) -> dict[str, float]:
             return {
@@ -173,17 +168,17 @@ class ModelPerturbation:
         latency_lo, latency_hi = self.latency_ticks
         return Perturbation(
             seed=seed if isinstance(seed, int) else tuple(seed),
-            mass_scale=per_name(bodies, self.mass_scale),
+            mass_scale=per_name(names.bodies, self.mass_scale),
             trunk_com_offset=_triple(rng.uniform(*self.trunk_com_offset, 3)),
             payload_share=float(rng.uniform(*self.payload_share)),
             friction=float(rng.uniform(*self.friction)),
-            stall_torque_scale=per_name(servo_joints, self.stall_torque_scale),
-            no_load_speed_scale=per_name(servo_joints, self.no_load_speed_scale),
-            kp_scale=per_name(actuated, self.kp_scale),
+            stall_torque_scale=per_name(names.servo_joints, self.stall_torque_scale),
+            no_load_speed_scale=per_name(names.servo_joints, self.no_load_speed_scale),
+            kp_scale=per_name(names.actuated, self.kp_scale),
             latency_ticks=int(rng.integers(int(latency_lo), int(latency_hi) + 1)),
             max_latency_ticks=int(latency_hi),
-            joint_offset=per_name(actuated, self.joint_offset),
-            backlash=per_name(legs, self.backlash) if self.backlash[1] > 0.0 else {},
+            joint_offset=per_name(names.actuated, self.joint_offset),
+            backlash=per_name(names.legs, self.backlash) if self.backlash[1] > 0.0 else {},
             imu=ImuError(
                 tilt_bias=(*rng.uniform(*self.imu_tilt_bias, 2),),  # type: ignore[arg-type]
                 gyro_bias=_triple(rng.uniform(*self.imu_gyro_bias, 3)),
@@ -191,6 +186,82 @@ class ModelPerturbation:
                 acc_bias=_triple(rng.uniform(*self.imu_acc_bias, 3)),
                 acc_noise=self.imu_acc_noise,
             ),
+        )
+
+    def edges(self, robot: Robot) -> list[tuple[str, Perturbation]]:
+        """One perturbed robot per end of each range that the open loop feels, every other
+        setting nominal: (label, perturbation), e.g. ("friction 0.35", ...).
+
+        A per-body or per-joint setting takes its end on every body or joint at once; the
+        trunk's centre of mass moves along x, then along y; an end that is the nominal value
+        (no payload, full servo torque, no latency) is left out, and so are the IMU errors,
+        which only a closed loop senses. The perturbations are not drawn: their ``seed`` is
+        ``()``.
+        """
+        names = _Names.of(robot)
+        per_name = {
+            "mass_scale": names.bodies,
+            "stall_torque_scale": names.servo_joints,
+            "no_load_speed_scale": names.servo_joints,
+            "kp_scale": names.actuated,
+            "joint_offset": names.actuated,
+            "backlash": names.legs,
+        }
+        nominal = Perturbation(seed=(), max_latency_ticks=int(self.latency_ticks[1]))
+        edges = []
+        for setting, neutral in _OPEN_LOOP_NEUTRAL.items():
+            for end in sorted(set(getattr(self, setting)) - {neutral}):
+                for label, value in _edge_values(setting, end, per_name.get(setting)):
+                    edges.append((label, replace(nominal, **{setting: value})))
+        return edges
+
+
+_OPEN_LOOP_NEUTRAL: dict[str, float] = {
+    "mass_scale": 1.0,
+    "trunk_com_offset": 0.0,
+    "payload_share": 0.0,
+    "friction": GRASS.friction[0],
+    "stall_torque_scale": 1.0,
+    "no_load_speed_scale": 1.0,
+    "kp_scale": 1.0,
+    "latency_ticks": 0.0,
+    "joint_offset": 0.0,
+    "backlash": 0.0,
+}
+"""The settings of :meth:`ModelPerturbation.edges` (all but the IMU's) and their nominal values:
+an end equal to it changes nothing."""
+
+
+def _edge_values(setting: str, end: float, names: list[str] | None) -> list[tuple[str, Any]]:
+    """(label, value of ``setting``) of the perturbed robots at one ``end`` of its range."""
+    if setting == "trunk_com_offset":
+        return [
+            (f"{setting} x {end:+g}", (end, 0.0, 0.0)),
+            (f"{setting} y {end:+g}", (0.0, end, 0.0)),
+        ]
+    if names is not None:
+        return [(f"{setting} {end:g}", dict.fromkeys(names, end))]
+    return [(f"{setting} {end:g}", int(end) if setting == "latency_ticks" else end)]
+
+
+@dataclass(frozen=True)
+class _Names:
+    """What a perturbation draws per name, in the order :meth:`ModelPerturbation.sample` draws."""
+
+    bodies: list[str]
+    actuated: list[str]
+    servo_joints: list[str]
+    legs: list[str]
+
+    @classmethod
+    def of(cls, robot: Robot) -> _Names:
+        spec = robot.make_spec()
+        servos = robot.servos
+        return cls(
+            bodies=[body.name for body in spec.bodies[1:]],
+            actuated=[actuator.target for actuator in spec.actuators],
+            servo_joints=list(servos.joints) if servos else [],
+            legs=[joint for side in ("left", "right") for joint in robot.leg_joints[side]],
         )
 
 

@@ -35,6 +35,35 @@ def register_bench(commands: options.Commands) -> None:
     )
     bench.add_argument("--plot", metavar="PNG", help="draw the push survival curves here (--push)")
     bench.add_argument("--rough-trials", type=int, default=3, help="height fields (--push)")
+    bench.add_argument(
+        "--transfer",
+        action="store_true",
+        help="parameter sets on held-out perturbed models: speed kept and falls per direction",
+    )
+    bench.add_argument(
+        "--params",
+        action="append",
+        metavar="YAML",
+        help="a parameter set for --transfer (repeatable; default: the committed "
+        "studies/ROBOT/best.yaml and studies/ROBOT/robust/best.yaml)",
+    )
+    bench.add_argument("--models", type=int, metavar="K", help="held-out models (--transfer; 8)")
+    bench.add_argument(
+        "--perturbation-seed",
+        type=int,
+        metavar="S",
+        help="the held-out set (--transfer; default and least 10^9: a robust study's trial n "
+        "draws set n)",
+    )
+    bench.add_argument(
+        "--one-factor",
+        action="store_true",
+        help="--transfer on each setting alone at each end of its range instead, per model",
+    )
+    bench.add_argument(
+        "--protocol", choices=("paper", "fast"), default="paper", help="(--transfer; paper)"
+    )
+    options.add_max_speed(bench)
     options.add_stabilizer(bench)
     options.add_json(bench)
     bench.set_defaults(run=_run_bench)
@@ -48,6 +77,8 @@ def _run_bench(args: argparse.Namespace) -> int:
         return 0
     if args.push:
         return _bench_push(args)
+    if args.transfer:
+        return _bench_transfer(args)
     from qwalk.optimize import run_bench
 
     report = run_bench(sections=args.section, robot=args.robot)
@@ -102,6 +133,46 @@ def _bench_push(args: argparse.Namespace) -> int:
     if curve_step is not None:
         console.print(push_curve_table(push))
     console.print(rough_ground_table(rough))
+    return 0
+
+
+def _bench_transfer(args: argparse.Namespace) -> int:
+    from rich.console import Console
+
+    from qwalk.cli.report import breakdown_table, transfer_table
+    from qwalk.gait import WalkParams
+    from qwalk.optimize.transfer import (
+        DEFAULT_MODELS,
+        HELD_OUT_SEED,
+        bench_transfer,
+        check_held_out,
+        default_param_sets,
+    )
+
+    seed = HELD_OUT_SEED if args.perturbation_seed is None else args.perturbation_seed
+    models = DEFAULT_MODELS if args.models is None else args.models
+    check_held_out(seed, models)  # known before the robot loads
+    robot = options.robot_of(args)
+    paths = args.params or [str(path) for path in default_param_sets(args.robot)]
+    param_sets = [(path, WalkParams.from_yaml(path)) for path in paths]
+    _log(f"transfer of {len(param_sets)} parameter set(s): {', '.join(paths)}")
+    results = bench_transfer(
+        robot,
+        param_sets,
+        models=models,
+        perturbation_seed=seed,
+        one_factor=args.one_factor,
+        protocol=args.protocol,
+        config=options.protocol_config(args),
+    )
+    if args.json:
+        print(json.dumps([result.to_dict() for result in results], indent=2))
+        return 0
+    console = Console()
+    console.print(transfer_table(robot, results))
+    if args.one_factor:
+        for result in results:
+            console.print(breakdown_table(robot, result))
     return 0
 
 

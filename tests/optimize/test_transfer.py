@@ -1,0 +1,181 @@
+"""The transfer benchmark: its held-out models are none a robust study draws, its figures are the
+stated ratios of the perturbed models' speeds, and one-factor models change one setting each."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import replace
+from pathlib import Path
+
+import optuna
+import pytest
+
+from _cli import one_line_error
+from qwalk.cli.main import main
+from qwalk.errors import ParameterError, QwalkError
+from qwalk.evaluation import DIRECTIONS, ProtocolConfig, SpeedCap
+from qwalk.evaluation.robust import draw_perturbations
+from qwalk.optimize import StudyConfig, open_storage, optimize
+from qwalk.optimize.transfer import (
+    HELD_OUT_SEED,
+    bench_transfer,
+    check_held_out,
+    default_param_sets,
+)
+from qwalk.robots import load_robot
+from qwalk.robots.perturb import ModelPerturbation, Perturbation
+
+WOLFGANG = load_robot("wolfgang")
+CAP = SpeedCap(vx=0.05, vy=0.025, wz=0.25)
+"""One rung per direction: a protocol of five runs."""
+CAPPED = ProtocolConfig(speed_cap=CAP)
+SHORT = ProtocolConfig(
+    ramp=((0.5, 0.5), (1.0, 1.0)),
+    stop_seconds=0.5,
+    standing_seconds=0.5,
+    increments={"forward": 0.1, "backward": 0.05, "sideward": 0.025, "turn": 0.25},
+    speed_cap=SpeedCap(vx=0.2, vy=0.05, wz=0.5),
+)
+"""2 s runs, at most two rungs per direction."""
+
+
+def test_the_held_out_models_are_none_of_a_robust_studys(tmp_path: Path) -> None:
+    url = f"journal:///{tmp_path}/robust.log"
+    config = StudyConfig(
+        robot="wolfgang", sampler="random", storage=url, trials=1, robust=2, max_speed=CAP
+    )
+    optimize(config)
+    trials = optuna.load_study(study_name=config.name, storage=open_storage(url)).trials
+    # The optimizer's rule: trial n scores on set n, model i drawn from seed (n, i).
+    seen = [
+        perturbation
+        for trial in trials
+        for perturbation in draw_perturbations(WOLFGANG, 2, trial.user_attrs["perturbation_seed"])
+    ]
+    assert {p.seed for p in seen} == {(0, 0), (0, 1)}
+    (transfer,) = bench_transfer(
+        WOLFGANG, [("default", WOLFGANG.default_params)], models=2, config=SHORT, protocol="fast"
+    )
+    held_out = transfer.result.perturbations
+    assert transfer.result.perturbation_seed == HELD_OUT_SEED
+    assert {p.seed for p in held_out} == {(HELD_OUT_SEED, 0), (HELD_OUT_SEED, 1)}
+    assert not {p.friction for p in held_out} & {p.friction for p in seen}, "other draws"
+    for trial in trials:
+        with pytest.raises(ParameterError, match=f"at least {HELD_OUT_SEED}"):
+            check_held_out(trial.user_attrs["perturbation_seed"])
+
+
+def test_kept_and_falls_are_the_stated_ratios() -> None:
+    (transfer,) = bench_transfer(
+        WOLFGANG,
+        [("default", WOLFGANG.default_params)],
+        models=2,
+        perturbation_seed=HELD_OUT_SEED + 7,
+        config=SHORT,
+        protocol="fast",
+    )
+    result, rows = transfer.result, transfer.rows()
+    assert result.nominal.scalarized > 0.0, "the default gait walks"
+    for name, stats in result.stats().items():
+        row = rows[name]
+        assert row.nominal == stats.nominal and row.mean == stats.mean
+        assert row.kept == pytest.approx(stats.mean / stats.nominal)
+        assert row.falls == pytest.approx(1.0 - stats.no_fall)
+    per_model = transfer.model_rows()
+    assert [row.label for row in per_model] == [f"seed ({HELD_OUT_SEED + 7}, {i})" for i in (0, 1)]
+    for row, model in zip(per_model, result.perturbed, strict=True):
+        for name in DIRECTIONS:
+            nominal = result.nominal.max_speeds[name]
+            assert row.kept[name] == pytest.approx(model.max_speeds[name] / nominal)
+            assert row.fell[name] is not result.walked(model, name)
+        assert row.fell["scalarized"] == any(row.fell[name] for name in DIRECTIONS)
+        assert set(row.why) == {name for name in DIRECTIONS if row.fell[name]}
+    mean_fell = sum(row.fell["forward"] for row in per_model) / 2
+    assert rows["forward"].falls == pytest.approx(mean_fell)
+
+
+def test_each_one_factor_model_changes_one_setting_at_an_end_of_its_range() -> None:
+    edges = WOLFGANG.perturbation.edges(WOLFGANG)
+    labels = [label for label, _ in edges]
+    assert "friction 0.35" in labels and "latency_ticks 2" in labels
+    assert "payload_share 0" not in labels, "an end at the nominal value changes nothing"
+    assert not any(label.startswith(("imu", "backlash")) for label in labels)
+    nominal = Perturbation(seed=(), max_latency_ticks=2)
+    for label, perturbation in edges:
+        setting = label.split()[0]
+        changed = [
+            name
+            for name, value in vars(perturbation).items()
+            if value != getattr(nominal, name) and name != "seed"
+        ]
+        assert changed == [setting], label
+    kp = dict(edges)["kp_scale 0.7"].kp_scale
+    assert set(kp.values()) == {0.7} and len(kp) == WOLFGANG.make_model().nu
+    narrow = replace(WOLFGANG, perturbation=ModelPerturbation(**_neutral(friction=(0.35, 0.8))))
+    assert [label for label, _ in narrow.perturbation.edges(narrow)] == [
+        "friction 0.35",
+        "friction 0.8",
+    ]
+
+
+def _neutral(**ranges: tuple[float, float]) -> dict[str, tuple[float, float]]:
+    """Every range of a :class:`ModelPerturbation` at its nominal value, but ``ranges``."""
+    fixed = {
+        "mass_scale": (1.0, 1.0),
+        "trunk_com_offset": (0.0, 0.0),
+        "payload_share": (0.0, 0.0),
+        "stall_torque_scale": (1.0, 1.0),
+        "no_load_speed_scale": (1.0, 1.0),
+        "kp_scale": (1.0, 1.0),
+        "latency_ticks": (0.0, 0.0),
+        "joint_offset": (0.0, 0.0),
+        "friction": (0.5, 0.5),
+    }
+    return {**fixed, **ranges}
+
+
+def test_one_factor_runs_each_end_as_a_model() -> None:
+    narrow = replace(WOLFGANG, perturbation=ModelPerturbation(**_neutral(friction=(0.35, 0.8))))
+    (transfer,) = bench_transfer(
+        narrow, [("default", narrow.default_params)], one_factor=True, config=SHORT
+    )
+    assert transfer.labels == ("friction 0.35", "friction 0.8")
+    assert transfer.result.perturbation_seed is None
+    assert [p.friction for p in transfer.result.perturbations] == [0.35, 0.8]
+
+
+def test_the_default_parameter_sets_are_the_committed_ones(tmp_path: Path) -> None:
+    (tmp_path / "wolfgang" / "robust").mkdir(parents=True)
+    with pytest.raises(QwalkError, match="give the parameter sets with --params"):
+        default_param_sets("wolfgang", tmp_path)
+    WOLFGANG.default_params.to_yaml(tmp_path / "wolfgang" / "best.yaml")
+    assert default_param_sets("wolfgang", tmp_path) == [tmp_path / "wolfgang" / "best.yaml"]
+    WOLFGANG.default_params.to_yaml(tmp_path / "wolfgang" / "robust" / "best.yaml")
+    assert default_param_sets("wolfgang", tmp_path)[1] == tmp_path / "wolfgang/robust/best.yaml"
+
+
+def test_cli_transfer_prints_json_per_parameter_set(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    params = tmp_path / "default.yaml"
+    WOLFGANG.default_params.to_yaml(params)
+    argv = ["bench", "--transfer", "--params", str(params), "--models", "1", "--json"]
+    assert main([*argv, "--protocol", "fast", "--max-speed", "0.05", "0.025", "0.25"]) == 0
+    (figures,) = json.loads(capsys.readouterr().out)
+    assert figures["params"] == str(params) and figures["models"] == 1
+    assert figures["perturbation_seed"] == HELD_OUT_SEED
+    assert set(figures["rows"]) == {*DIRECTIONS, "scalarized"}
+    assert figures["rows"]["forward"]["nominal"] <= 0.05
+
+
+def test_cli_bad_transfer_input_is_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    line = one_line_error(capsys, ["bench", "--transfer", "--perturbation-seed", "5"])
+    assert "a held-out set takes a seed of at least 1000000000" in line
+    line = one_line_error(capsys, ["bench", "--transfer", "--models", "0"])
+    assert "at least 1 held-out model, got 0" in line
+    missing = tmp_path / "missing.yaml"
+    assert "missing.yaml" in one_line_error(
+        capsys, ["bench", "--transfer", "--params", str(missing)]
+    )
