@@ -6,7 +6,8 @@ CLI.
 
 Modules: ``plausibility`` (slip, servo and flight figures of a run from its sensor rows),
 ``lockstep`` (simulation as generators: one runner's physics, several in lockstep, their shared
-plans), ``runner`` (``TrialRunner``, the simulation of protocol runs, and ``ProtocolConfig``),
+plans), ``protocol_config`` (``ProtocolConfig``, the fast ladder's ``Shortcuts``, the field's
+``SpeedCap``), ``runner`` (``TrialRunner``, the simulation of protocol runs),
 ``protocol`` (the trial protocol, :func:`evaluate`, the skating rule), ``robust`` (the protocol
 on K perturbed models, :func:`evaluate_robust`), ``walk`` (one walk with a report,
 :func:`run_walk`), ``video`` (its video: size, camera, overlay), ``check`` (``qwalk

@@ -6,8 +6,8 @@ carries them (``forcerange`` = stall torque, ``actuator_user[0]`` = no-load spee
 supply voltage: :mod:`qwalk.robots.servos`), the standing height, the default parameters and the
 search ranges. Then it stands the robot :data:`STAND_SECONDS` with its walk stopped and walks it
 :data:`WALK_SECONDS` at the first rung of the forward ladder
-(:class:`~qwalk.evaluation.runner.ProtocolConfig` ``increments["forward"]``, 0.05 m/s), each
-from the env's standing start.
+(:class:`~qwalk.evaluation.protocol_config.ProtocolConfig` ``increments["forward"]``, 0.05 m/s),
+each from the env's standing start.
 
 The rule (:attr:`RobotCheck.passed`): the robot stands when it does not fall (the env's fall
 rule) while standing; it walks when it does not fall while walking and its trunk covers at least
@@ -27,7 +27,7 @@ import numpy as np
 from qwalk.control import WalkController
 from qwalk.envs.quintic_walk import QuinticWalkEnv
 from qwalk.errors import QwalkError
-from qwalk.evaluation.runner import ProtocolConfig
+from qwalk.evaluation.protocol_config import ProtocolConfig
 from qwalk.evaluation.walk import run_walk
 from qwalk.geometry import SIDES
 from qwalk.robots import Robot

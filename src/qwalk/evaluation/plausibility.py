@@ -46,7 +46,7 @@ class Plausibility:
 
     slip_stance: float
     """Load-weighted slip of the loaded feet over every row with a foot loaded [m/s]: what the
-    skating rule of :class:`~qwalk.evaluation.runner.ProtocolConfig` judges."""
+    skating rule of :class:`~qwalk.evaluation.protocol_config.ProtocolConfig` judges."""
     slip_single: float
     """The same over the rows of single support [m/s]."""
     slip_double: float

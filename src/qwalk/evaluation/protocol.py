@@ -8,7 +8,7 @@ the achieved speed stops rising; its score is the best achieved speed.
 
 Two searches over speeds are offered: ``paper`` (the linear ladder of the reference) and ``fast``
 (a coarse-to-fine ladder that finds the same highest speed within one increment in fewer runs).
-Either ladder may be capped per axis (:class:`~qwalk.evaluation.runner.SpeedCap`): a capped
+Either ladder may be capped per axis (:class:`~qwalk.evaluation.protocol_config.SpeedCap`): a capped
 direction climbs no higher than its cap and scores at most the cap.
 
 Nothing in here raises because of the simulation: a diverging run, an unreachable IK target or a
@@ -31,14 +31,8 @@ import numpy as np
 from qwalk.control import StabilizerConfig
 from qwalk.evaluation.lockstep import SIMULATION_ERRORS, Steps, drive
 from qwalk.evaluation.plausibility import Plausibility
-from qwalk.evaluation.runner import (
-    NO_SHORTCUTS,
-    ProtocolConfig,
-    Shortcuts,
-    SpeedCap,
-    TrialRunner,
-    _RunOutcome,
-)
+from qwalk.evaluation.protocol_config import NO_SHORTCUTS, ProtocolConfig, Shortcuts, SpeedCap
+from qwalk.evaluation.runner import TrialRunner, _RunOutcome
 from qwalk.gait import WalkParams
 from qwalk.robots import Robot, load_robot
 

@@ -15,7 +15,7 @@ from optuna.trial import FrozenTrial, TrialState
 
 from qwalk.errors import QwalkError
 from qwalk.evaluation import DIRECTIONS, ProtocolConfig, evaluate, scalarize
-from qwalk.evaluation.runner import NO_SHORTCUTS
+from qwalk.evaluation.protocol_config import NO_SHORTCUTS
 from qwalk.gait import WalkParams
 from qwalk.optimize.study import load_existing_study, trial_params
 
