@@ -77,21 +77,33 @@ def rotation_z_to(direction: np.ndarray) -> np.ndarray:
 
 def quat_from_matrix(r: np.ndarray) -> np.ndarray:
     """(4,) unit quaternion (w, x, y, z) of a (3, 3) rotation matrix (Shepperd's method)."""
-    trace = r[0, 0] + r[1, 1] + r[2, 2]
+    return np.array(quat_tuple_from_matrix(r))
+
+
+def quat_tuple_from_matrix(r: np.ndarray) -> tuple[float, float, float, float]:
+    """:func:`quat_from_matrix` as a tuple of floats, for the closed loop's scalar code.
+
+    Read as Python floats (numpy's element access is the slow part at this size); the norm is
+    numpy's ``sqrt(q·q)``, as ``np.linalg.norm`` forms it, so the result is the same to the bit.
+    """
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = r[:3, :3].tolist()
+    trace = r00 + r11 + r22
     if trace > 0.0:
         s = 2.0 * math.sqrt(1.0 + trace)
-        q = (0.25 * s, (r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s)
-    elif r[0, 0] > r[1, 1] and r[0, 0] > r[2, 2]:
-        s = 2.0 * math.sqrt(1.0 + r[0, 0] - r[1, 1] - r[2, 2])
-        q = ((r[2, 1] - r[1, 2]) / s, 0.25 * s, (r[0, 1] + r[1, 0]) / s, (r[0, 2] + r[2, 0]) / s)
-    elif r[1, 1] > r[2, 2]:
-        s = 2.0 * math.sqrt(1.0 + r[1, 1] - r[0, 0] - r[2, 2])
-        q = ((r[0, 2] - r[2, 0]) / s, (r[0, 1] + r[1, 0]) / s, 0.25 * s, (r[1, 2] + r[2, 1]) / s)
+        q = (0.25 * s, (r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s)
+    elif r00 > r11 and r00 > r22:
+        s = 2.0 * math.sqrt(1.0 + r00 - r11 - r22)
+        q = ((r21 - r12) / s, 0.25 * s, (r01 + r10) / s, (r02 + r20) / s)
+    elif r11 > r22:
+        s = 2.0 * math.sqrt(1.0 + r11 - r00 - r22)
+        q = ((r02 - r20) / s, (r01 + r10) / s, 0.25 * s, (r12 + r21) / s)
     else:
-        s = 2.0 * math.sqrt(1.0 + r[2, 2] - r[0, 0] - r[1, 1])
-        q = ((r[1, 0] - r[0, 1]) / s, (r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, 0.25 * s)
+        s = 2.0 * math.sqrt(1.0 + r22 - r00 - r11)
+        q = ((r10 - r01) / s, (r02 + r20) / s, (r12 + r21) / s, 0.25 * s)
     quat = np.array(q)
-    return quat / np.linalg.norm(quat)
+    norm = math.sqrt(quat.dot(quat))
+    w, x, y, z = q
+    return w / norm, x / norm, y / norm, z / norm
 
 
 def matrix_from_quat(quat: np.ndarray) -> np.ndarray:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import time
 from typing import TYPE_CHECKING
 
@@ -12,6 +11,7 @@ from qwalk.control.config import StabilizerConfig
 from qwalk.control.stabilizer import Stabilizer
 from qwalk.errors import ParameterError
 from qwalk.gait import WalkEngine, WalkOutput
+from qwalk.gait.output import trunk_to_soles
 from qwalk.kinematics import IKMethod, IKResult, LegIK
 
 if TYPE_CHECKING:
@@ -160,25 +160,27 @@ class WalkController:
 
     def act(self, observation: Mapping[str, np.ndarray]) -> np.ndarray:
         """One control tick: (nu,) joint position targets [rad] for ``observation["command"]``."""
-        vx, vy, wz = (float(c) for c in observation["command"])
+        command = observation["command"]
+        vx, vy, wz = (
+            command.tolist() if isinstance(command, np.ndarray) else (float(c) for c in command)
+        )
         start = time.perf_counter()
         cmd = (vx, vy, wz)
-        if self.stabilizer is not None:
+        stabilizer = self.stabilizer
+        if stabilizer is not None:
             # Footstep adaptation: the engine reads the command at half-step boundaries only
             # (a change in mid-swing the stabilizer passes on itself, by a replan).
-            cmd = self.stabilizer.adapt_command(cmd, self.engine.params)
+            cmd = stabilizer.adapt_command(cmd, self.engine.params)
         output = self.engine.update(self.control_dt, cmd, stop=self.stop)
-        target = output
-        if self.stabilizer is not None:
-            support_to_trunk = self.stabilizer.update(
+        if stabilizer is None:
+            trunk_to_left_sole, trunk_to_right_sole = output.trunk_to_soles()
+        else:
+            support_to_trunk = stabilizer.update(
                 self.engine, output, observation, self.control_dt, self._last_action
             )
-            target = dataclasses.replace(
-                output,
-                support_to_trunk=support_to_trunk,
-                support_to_flying=self.stabilizer.flying_target(output),
+            trunk_to_left_sole, trunk_to_right_sole = trunk_to_soles(
+                support_to_trunk, stabilizer.flying_target(output), output.left_support
             )
-        trunk_to_left_sole, trunk_to_right_sole = target.trunk_to_soles()
         engine_done = time.perf_counter()
         result = self.ik.solve(trunk_to_left_sole, trunk_to_right_sole)
         ik_done = time.perf_counter()

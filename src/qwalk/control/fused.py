@@ -9,7 +9,7 @@ from typing import NamedTuple
 import numpy as np
 
 from qwalk.errors import ParameterError
-from qwalk.geometry import quat_from_matrix
+from qwalk.geometry import quat_tuple_from_matrix
 
 __all__ = ["FusedAngles", "asin_clamped", "fused_from_matrix", "fused_from_quat", "quat_from_fused"]
 
@@ -42,7 +42,12 @@ def fused_from_quat(quat: np.ndarray | tuple[float, ...]) -> FusedAngles:
     ``θ = asin(2(wy − xz))``, ``φ = asin(2(wx + yz))``, ``ψ = 2·atan2(z, w)`` wrapped to
     (−π, π], ``hemi = sign(w² + z² − ½)`` (the sign of the world-z component of the body z axis).
     """
-    w, x, y, z = (float(c) for c in quat)
+    w, x, y, z = quat.tolist() if isinstance(quat, np.ndarray) else (float(c) for c in quat)
+    return _fused(w, x, y, z)
+
+
+def _fused(w: float, x: float, y: float, z: float) -> FusedAngles:
+    """:func:`fused_from_quat` of the quaternion's four floats."""
     norm = math.sqrt(w * w + x * x + y * y + z * z)
     if norm == 0.0:
         raise ParameterError("fused angles of a zero quaternion")
@@ -57,7 +62,7 @@ def fused_from_quat(quat: np.ndarray | tuple[float, ...]) -> FusedAngles:
 def fused_from_matrix(rotation: np.ndarray) -> FusedAngles:
     """Fused angles of a (3, 3) rotation matrix (body to world): ``θ = asin(−R₂₀)``,
     ``φ = asin(R₂₁)``, yaw and hemisphere via the quaternion."""
-    return fused_from_quat(quat_from_matrix(np.asarray(rotation, dtype=float)))
+    return _fused(*quat_tuple_from_matrix(np.asarray(rotation, dtype=float)))
 
 
 def quat_from_fused(angles: FusedAngles | tuple[float, float, float, int]) -> np.ndarray:

@@ -127,6 +127,7 @@ class PhaseReset:
         self, config: PhaseResetConfig, robot: Robot, model: mujoco.MjModel | None
     ) -> None:
         self.config = config
+        self._phase_rest = config.phase_rest
         actuators = robot.actuator_joints
         self._leg_index = {
             side: np.array([actuators.index(name) for name in robot.leg_joints[side]])
@@ -171,7 +172,7 @@ class PhaseReset:
             dt: the control period [s].
             action: the joint targets sent on the previous tick (for the effort source).
         """
-        engine.set_phase_rest(self.config.phase_rest)
+        engine.set_phase_rest(self._phase_rest)
         self._filter_imu(observation, dt)
         resting = (
             output.state is WalkState.WALKING
@@ -210,9 +211,10 @@ class PhaseReset:
         flying = "right" if output.left_support else "left"
         pressure = sources.pressure
         if pressure.active and fraction > pressure.min_phase:
-            cells = np.asarray(observation["foot_pressure"])
             start = LEGS_PER_FOOT if flying == "right" else 0
-            if float(cells[start : start + LEGS_PER_FOOT].sum()) > pressure.threshold:
+            # A Python sum of the four floats: numpy's sum of four adds them in the same order.
+            cells = np.asarray(observation["foot_pressure"])[start : start + LEGS_PER_FOOT]
+            if sum(cells.tolist()) > pressure.threshold:
                 return True
         effort = sources.effort
         if (

@@ -73,6 +73,9 @@ if TYPE_CHECKING:
 
 __all__ = ["Stabilizer"]
 
+_RESUMING_FROM = (None, *HOLD_STATES)
+"""Last states after which a walking state (re)starts the walk."""
+
 
 class Stabilizer:
     """The closed loop between engine and IK: call :meth:`update` once per tick.
@@ -179,7 +182,7 @@ class Stabilizer:
             (4, 4) pose of the trunk in the support-sole frame, corrected by the PID.
         """
         state = output.state
-        if state not in HOLD_STATES and self._last_state in (None, *HOLD_STATES):
+        if state not in HOLD_STATES and self._last_state in _RESUMING_FROM:
             # The walk starts (the reference resets the PID when a walk starts from standing)
             # or resumes after a pause.
             self.pitch_pid.reset()

@@ -68,3 +68,20 @@ class FallRule:
         """(n,) whether each state is a fall (arguments as :meth:`checks`; NaN is no fall)."""
         (tilted, _), (low, _) = self.checks(quats_wxyz, heights)
         return tilted | low
+
+    def fallen_one(self, quat_wxyz: tuple[float, float, float, float], height: float) -> bool:
+        """:meth:`fallen` of one state, in scalar arithmetic (the env judges every step: numpy
+        on one quaternion costs several times more); NaN is no fall here too.
+
+        Args:
+            quat_wxyz: the trunk orientation in the world (w, x, y, z).
+            height: the height of the trunk origin above z = 0 [m].
+        """
+        w, x, y, z = quat_wxyz
+        roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+        # max(s, -1) and min(·, 1) in this order keep a NaN, as np.clip does.
+        pitch = math.asin(min(max(2.0 * (w * y - z * x), -1.0), 1.0))
+        if math.isnan(roll) or math.isnan(pitch):
+            return height < self.height_ratio * self.reference_height
+        tilt = max(abs(roll), abs(pitch))
+        return tilt > self.tilt_limit or height < self.height_ratio * self.reference_height

@@ -221,11 +221,7 @@ class QuinticWalkEnv(gym.Env):
     @property
     def base_rpy(self) -> np.ndarray:
         """(3,) roll, pitch, yaw of the trunk in the world, ZYX Euler angles [rad]."""
-        w, x, y, z = self.base_quat
-        roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
-        pitch = math.asin(max(-1.0, min(1.0, 2.0 * (w * y - z * x))))
-        yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-        return np.array([roll, pitch, yaw])
+        return np.array(_rpy(*self._base_quat()))
 
     @property
     def base_lin_vel(self) -> np.ndarray:
@@ -246,7 +242,15 @@ class QuinticWalkEnv(gym.Env):
 
         The :class:`~qwalk.envs.falls.FallRule` with ``robot.standing_trunk_height`` as reference.
         """
-        return bool(self._falls.fallen(self.base_quat[None], self.base_pos[2:])[0])
+        root = self._ids.root_qpos
+        return self._falls.fallen_one(self._base_quat(), float(self.data.qpos[root + 2]))
+
+    def _base_quat(self) -> tuple[float, float, float, float]:
+        """The trunk orientation (w, x, y, z) as floats: the env's per-step figures are scalar
+        Python arithmetic, several times cheaper than numpy on 3- and 4-vectors."""
+        root = self._ids.root_qpos
+        w, x, y, z = self.data.qpos[root + 3 : root + 7].tolist()
+        return w, x, y, z
 
     def observation(self) -> dict[str, np.ndarray]:
         """The observation of the current state (new arrays; see the module docstring)."""
@@ -262,11 +266,13 @@ class QuinticWalkEnv(gym.Env):
         }
 
     def _info(self) -> dict[str, Any]:
+        quat = self._base_quat()
+        base_pos = self.base_pos
         return {
-            "base_pos": self.base_pos,
-            "base_rpy": self.base_rpy,
+            "base_pos": base_pos,
+            "base_rpy": np.array(_rpy(*quat)),
             "base_lin_vel": self.base_lin_vel,
-            "fell": self.has_fallen(),
+            "fell": self._falls.fallen_one(quat, float(base_pos[2])),
             "sim_time": float(self.data.time),
         }
 
@@ -361,28 +367,41 @@ class QuinticWalkEnv(gym.Env):
         self.data.ctrl[:] = action
         mujoco.mj_step(self.model, self.data, nstep=self.n_substeps)
         info = self._info()
-        terms = self._reward_terms(info["fell"])
+        terms = self._reward_terms(info)
         info.update(terms)
         reward = sum(terms.values())
         return self.observation(), reward, info["fell"], False, info
 
-    def _reward_terms(self, fell: bool) -> dict[str, float]:
-        """The named reward terms of the current state (see "Rewards")."""
-        yaw = self.base_rpy[2]
+    def _reward_terms(self, info: dict[str, Any]) -> dict[str, float]:
+        """The named reward terms of the state that ``info`` (of :meth:`_info`) describes (see
+        "Rewards"); its heading and velocity are not computed twice."""
+        yaw = float(info["base_rpy"][2])
         cos_yaw, sin_yaw = math.cos(yaw), math.sin(yaw)
-        vx_world, vy_world, _ = self.base_lin_vel
-        v_xy = np.array(
-            [cos_yaw * vx_world + sin_yaw * vy_world, -sin_yaw * vx_world + cos_yaw * vy_world]
-        )
-        lin_error = float(np.sum((self._command[:2] - v_xy) ** 2))
-        ang_error = float((self._command[2] - self.base_ang_vel[2]) ** 2)
+        vx_world, vy_world, _ = info["base_lin_vel"].tolist()
+        vx_cmd, vy_cmd, wz_cmd = self._command.tolist()
+        lin_error = (vx_cmd - (cos_yaw * vx_world + sin_yaw * vy_world)) ** 2 + (
+            vy_cmd - (-sin_yaw * vx_world + cos_yaw * vy_world)
+        ) ** 2
+        ang_error = (wz_cmd - self._yaw_rate()) ** 2
         return {
             "reward_tracking_lin_vel": self.tracking_lin_vel_weight
             * math.exp(-lin_error / self.tracking_sigma),
             "reward_tracking_ang_vel": self.tracking_ang_vel_weight
             * math.exp(-ang_error / self.tracking_sigma),
-            "reward_alive": 0.0 if fell else self.alive_weight,
+            "reward_alive": 0.0 if info["fell"] else self.alive_weight,
         }
+
+    def _yaw_rate(self) -> float:
+        """World z component of the trunk's angular velocity [rad/s]: the last row of the trunk
+        rotation (as ``mju_quat2Mat`` forms it) times the body-frame rate of the free joint."""
+        w, x, y, z = self._base_quat()
+        dof = self._ids.root_dof
+        wx, wy, wz = self.data.qvel[dof + 3 : dof + 6].tolist()
+        return (
+            2.0 * (x * z - w * y) * wx
+            + 2.0 * (y * z + w * x) * wy
+            + (w * w - x * x - y * y + z * z) * wz
+        )
 
     # ------------------------------------------------------------------ rendering
 
@@ -400,6 +419,14 @@ class QuinticWalkEnv(gym.Env):
         if self._renderer is not None:
             self._renderer.close()
             self._renderer = None
+
+
+def _rpy(w: float, x: float, y: float, z: float) -> tuple[float, float, float]:
+    """Roll, pitch, yaw (ZYX Euler angles) [rad] of the unit quaternion (w, x, y, z)."""
+    roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+    pitch = math.asin(max(-1.0, min(1.0, 2.0 * (w * y - z * x))))
+    yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    return roll, pitch, yaw
 
 
 def _check_arguments(

@@ -13,7 +13,7 @@ import numpy as np
 
 from qwalk.geometry import inverse_transform, pose_matrices
 
-__all__ = ["WalkOutput", "WalkPlan", "WalkState"]
+__all__ = ["WalkOutput", "WalkPlan", "WalkState", "trunk_to_soles"]
 
 
 class WalkState(IntEnum):
@@ -74,11 +74,20 @@ class WalkOutput:
         ``trunk_to_support = support_to_trunk⁻¹`` and
         ``trunk_to_flying = support_to_trunk⁻¹ · support_to_flying``.
         """
-        trunk_to_support = inverse_transform(self.support_to_trunk)
-        trunk_to_flying = trunk_to_support @ self.support_to_flying
-        if self.left_support:
-            return trunk_to_support, trunk_to_flying
-        return trunk_to_flying, trunk_to_support
+        return trunk_to_soles(self.support_to_trunk, self.support_to_flying, self.left_support)
+
+
+def trunk_to_soles(
+    support_to_trunk: np.ndarray, support_to_flying: np.ndarray, left_support: bool
+) -> tuple[np.ndarray, np.ndarray]:
+    """The (4, 4) poses of the left and the right sole in the trunk frame, from the (4, 4) poses
+    of the trunk and of the flying sole in the support frame (:meth:`WalkOutput.trunk_to_soles`
+    without building a corrected output first, as the stabilizer's tick would)."""
+    trunk_to_support = inverse_transform(support_to_trunk)
+    trunk_to_flying = trunk_to_support @ support_to_flying
+    if left_support:
+        return trunk_to_support, trunk_to_flying
+    return trunk_to_flying, trunk_to_support
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -6,10 +6,12 @@ Both sequential solvers (mink and Newton) step the same `mujoco.MjData` (the one
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 
-__all__ = ["SoleErrors", "site_jacobians"]
+__all__ = ["SoleErrors", "rotation_vector", "site_jacobians"]
 
 
 class SoleErrors:
@@ -27,23 +29,14 @@ class SoleErrors:
     """
 
     def __init__(self, data: mujoco.MjData, site_ids: tuple[int, ...]) -> None:
-        # Preallocated buffers, and views into them and into MjData (whose arrays never move).
+        # Preallocated buffers, and views into MjData (whose arrays never move).
         self.target_pos = np.zeros((2, 3))
         self.target_rot = np.zeros((2, 3, 3))
         self.error = np.zeros(12)
-        self._rot_err = np.zeros((3, 3))
-        self._quat_err = np.zeros(4)
-        self._soles = tuple(
-            (
-                self.error[6 * i : 6 * i + 3],
-                self.error[6 * i + 3 : 6 * i + 6],
-                data.site_xpos[site],
-                data.site_xmat[site].reshape(3, 3),
-                self.target_pos[i],
-                self.target_rot[i],
-            )
-            for i, site in enumerate(site_ids)
+        self._sites = tuple(
+            (data.site_xpos[site], data.site_xmat[site].reshape(3, 3)) for site in site_ids
         )
+        self._targets: tuple[list[list[float]], ...] = ()
 
     def set_targets(self, trunk_to_left_sole: np.ndarray, trunk_to_right_sole: np.ndarray) -> None:
         """Copy the (4, 4) target poses of the left and the right sole (trunk frame)."""
@@ -51,6 +44,7 @@ class SoleErrors:
         self.target_pos[1] = trunk_to_right_sole[:3, 3]
         self.target_rot[0] = trunk_to_left_sole[:3, :3]
         self.target_rot[1] = trunk_to_right_sole[:3, :3]
+        self._targets = (trunk_to_left_sole[:3].tolist(), trunk_to_right_sole[:3].tolist())
 
     def squared_errors(self) -> tuple[float, float]:
         """Fill `error`; return the largest squared position [m²] and rotation [rad²] error.
@@ -58,18 +52,73 @@ class SoleErrors:
         The error of each sole is (target position - position, rotation vector of
         target · current⁻¹), both in the trunk frame. It needs the forward kinematics of the
         current joint angles in the data (mink's `Configuration.update` or `mj_kinematics`).
+
+        Scalar Python arithmetic: on 3-vectors it is several times cheaper than a MuJoCo or numpy
+        call per operation, and it repeats MuJoCo's operations (`mju_mulMatMatT`,
+        `rotation_vector`, `mju_dot`) in their order, so the numbers are the same to the bit.
         """
-        rot_err, quat_err = self._rot_err, self._quat_err
-        for pos_error, rot_error, site_pos, site_rot, target_pos, target_rot in self._soles:
-            mujoco.mju_sub(pos_error, target_pos, site_pos)
-            mujoco.mju_mulMatMatT(rot_err, target_rot, site_rot)
-            mujoco.mju_mat2Quat(quat_err, rot_err.ravel())
-            mujoco.mju_quat2Vel(rot_error, quat_err, 1.0)
-        error = self.error
-        return (
-            max(mujoco.mju_dot(error[0:3], error[0:3]), mujoco.mju_dot(error[6:9], error[6:9])),
-            max(mujoco.mju_dot(error[3:6], error[3:6]), mujoco.mju_dot(error[9:12], error[9:12])),
-        )
+        values: list[float] = []
+        position2: list[float] = []
+        rotation2: list[float] = []
+        for (site_pos, site_rot), target in zip(self._sites, self._targets, strict=True):
+            (t00, t01, t02, tx), (t10, t11, t12, ty), (t20, t21, t22, tz) = target
+            px, py, pz = site_pos.tolist()
+            (s00, s01, s02), (s10, s11, s12), (s20, s21, s22) = site_rot.tolist()
+            ex, ey, ez = tx - px, ty - py, tz - pz
+            # target · siteᵀ, each entry a row-by-row dot product.
+            rx, ry, rz = rotation_vector(
+                t00 * s00 + t01 * s01 + t02 * s02,
+                t00 * s10 + t01 * s11 + t02 * s12,
+                t00 * s20 + t01 * s21 + t02 * s22,
+                t10 * s00 + t11 * s01 + t12 * s02,
+                t10 * s10 + t11 * s11 + t12 * s12,
+                t10 * s20 + t11 * s21 + t12 * s22,
+                t20 * s00 + t21 * s01 + t22 * s02,
+                t20 * s10 + t21 * s11 + t22 * s12,
+                t20 * s20 + t21 * s21 + t22 * s22,
+            )
+            values += (ex, ey, ez, rx, ry, rz)
+            position2.append(ex * ex + ey * ey + ez * ez)
+            rotation2.append(rx * rx + ry * ry + rz * rz)
+        self.error[:] = values
+        return max(position2), max(rotation2)
+
+
+def rotation_vector(*rotation: float) -> tuple[float, float, float]:
+    """Rotation vector [rad] of the nine entries of a rotation matrix (row-major): MuJoCo's
+    ``mju_mat2Quat`` then ``mju_quat2Vel(·, dt=1)``, in the same floating-point operations
+    (Shepperd's quaternion from the largest of its components, normalised by the inverse of
+    ``√((w² + x²) + (y² + z²))``; the angle ``2·atan2(|v|, w)`` wrapped to (−π, π] along the
+    unit axis), so that the result equals MuJoCo's to the bit (tests/kinematics check it)."""
+    m0, m1, m2, m3, m4, m5, m6, m7, m8 = rotation
+    if m0 + m4 + m8 > 0.0:
+        w = 0.5 * math.sqrt(1.0 + m0 + m4 + m8)
+        x, y, z = 0.25 * (m7 - m5) / w, 0.25 * (m2 - m6) / w, 0.25 * (m3 - m1) / w
+    elif m0 > m4 and m0 > m8:
+        x = 0.5 * math.sqrt(1.0 + m0 - m4 - m8)
+        w, y, z = 0.25 * (m7 - m5) / x, 0.25 * (m1 + m3) / x, 0.25 * (m2 + m6) / x
+    elif m4 > m8:
+        y = 0.5 * math.sqrt(1.0 - m0 + m4 - m8)
+        w, x, z = 0.25 * (m2 - m6) / y, 0.25 * (m1 + m3) / y, 0.25 * (m5 + m7) / y
+    else:
+        z = 0.5 * math.sqrt(1.0 - m0 - m4 + m8)
+        w, x, y = 0.25 * (m3 - m1) / z, 0.25 * (m2 + m6) / z, 0.25 * (m5 + m7) / z
+    norm = math.sqrt((w * w + x * x) + (y * y + z * z))
+    if norm < mujoco.mjMINVAL:
+        w, x, y, z = 1.0, 0.0, 0.0, 0.0  # MuJoCo's fallback: the identity
+    elif abs(norm - 1.0) > mujoco.mjMINVAL:
+        inverse = 1.0 / norm
+        w, x, y, z = w * inverse, x * inverse, y * inverse, z * inverse
+    sin_half = math.sqrt(x * x + y * y + z * z)
+    angle = 2.0 * math.atan2(sin_half, w)
+    if angle > math.pi:
+        angle -= 2.0 * math.pi
+    if sin_half < mujoco.mjMINVAL:
+        return angle, 0.0, 0.0  # no axis: MuJoCo's fallback x
+    if abs(sin_half - 1.0) > mujoco.mjMINVAL:
+        inverse = 1.0 / sin_half
+        x, y, z = x * inverse, y * inverse, z * inverse
+    return x * angle, y * angle, z * angle
 
 
 def site_jacobians(
