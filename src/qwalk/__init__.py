@@ -24,6 +24,7 @@ _register_envs()
 
 _LAZY = {
     "WalkController": "qwalk.control",
+    "VectorWalkController": "qwalk.control",
     "EvaluationResult": "qwalk.evaluation",
     "evaluate": "qwalk.evaluation",
     "Robot": "qwalk.robots",
@@ -47,6 +48,7 @@ __all__ = [
     "QwalkError",
     "Robot",
     "RobotError",
+    "VectorWalkController",
     "WalkController",
     "WalkEngine",
     "WalkOutput",

@@ -6,7 +6,8 @@ May import ``qwalk.gait``, ``qwalk.kinematics`` and ``qwalk.robots``; never the 
 Modules: ``fused`` (fused angles), ``pid`` (the PID controllers), one module per stabilizer part
 with its config (``phase_reset``, ``stability_stop``, ``footstep``, ``feedforward``), ``config``
 (``StabilizerConfig``, one section per part), ``stabilizer`` (``Stabilizer``, which composes the
-parts) and ``controller`` (``WalkController``).
+parts), ``controller`` (``WalkController``) and ``vector`` (``VectorWalkController``, one
+controller per sub-env of a Gymnasium vector env).
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from qwalk.control.phase_reset import ImuResetSource, PhaseReset, PhaseResetConf
 from qwalk.control.pid import PID, PIDConfig, PIDGains
 from qwalk.control.stability_stop import StabilityStop, StabilityStopConfig
 from qwalk.control.stabilizer import Stabilizer
+from qwalk.control.vector import VectorWalkController
 
 __all__ = [
     "PID",
@@ -38,6 +40,7 @@ __all__ = [
     "StabilityStopConfig",
     "Stabilizer",
     "StabilizerConfig",
+    "VectorWalkController",
     "WalkController",
     "fused_from_matrix",
     "fused_from_quat",

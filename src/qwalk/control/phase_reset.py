@@ -173,7 +173,8 @@ class PhaseReset:
             action: the joint targets sent on the previous tick (for the effort source).
         """
         engine.set_phase_rest(self._phase_rest)
-        self._filter_imu(observation, dt)
+        if self.config.imu.active:  # the filtered acceleration serves the IMU source only
+            self._filter_imu(observation, dt)
         resting = (
             output.state is WalkState.WALKING
             and self._last_phase is not None

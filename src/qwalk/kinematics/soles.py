@@ -22,29 +22,32 @@ class SoleErrors:
         site_ids: the left and the right sole site.
 
     Attributes:
-        target_pos: (2, 3) target position [m] of the left and the right sole, trunk frame.
-        target_rot: (2, 3, 3) target rotation of each sole, trunk frame.
         error: (12,) per sole (left, right) the position error [m] then the rotation error
             [rad], trunk frame, as `squared_errors` last computed them.
     """
 
     def __init__(self, data: mujoco.MjData, site_ids: tuple[int, ...]) -> None:
-        # Preallocated buffers, and views into MjData (whose arrays never move).
-        self.target_pos = np.zeros((2, 3))
-        self.target_rot = np.zeros((2, 3, 3))
+        # A preallocated buffer, and views into MjData (whose arrays never move).
         self.error = np.zeros(12)
         self._sites = tuple(
             (data.site_xpos[site], data.site_xmat[site].reshape(3, 3)) for site in site_ids
         )
-        self._targets: tuple[list[list[float]], ...] = ()
+        identity = np.eye(4)[:3].tolist()
+        self._targets = (identity, identity)
 
     def set_targets(self, trunk_to_left_sole: np.ndarray, trunk_to_right_sole: np.ndarray) -> None:
         """Copy the (4, 4) target poses of the left and the right sole (trunk frame)."""
-        self.target_pos[0] = trunk_to_left_sole[:3, 3]
-        self.target_pos[1] = trunk_to_right_sole[:3, 3]
-        self.target_rot[0] = trunk_to_left_sole[:3, :3]
-        self.target_rot[1] = trunk_to_right_sole[:3, :3]
         self._targets = (trunk_to_left_sole[:3].tolist(), trunk_to_right_sole[:3].tolist())
+
+    @property
+    def target_pos(self) -> np.ndarray:
+        """(2, 3) target position [m] of the left and the right sole, trunk frame (a copy)."""
+        return np.array([[row[3] for row in target] for target in self._targets])
+
+    @property
+    def target_rot(self) -> np.ndarray:
+        """(2, 3, 3) target rotation of each sole, trunk frame (a copy)."""
+        return np.array([[row[:3] for row in target] for target in self._targets])
 
     def squared_errors(self) -> tuple[float, float]:
         """Fill `error`; return the largest squared position [m²] and rotation [rad²] error.

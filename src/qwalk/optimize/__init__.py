@@ -19,6 +19,7 @@ from qwalk.optimize.baseline import (
 )
 from qwalk.optimize.bench import (
     SECTIONS,
+    bench_closed_loop,
     bench_engine,
     bench_loop,
     bench_recipe,
@@ -97,6 +98,7 @@ __all__ = [
     "StudyConfig",
     "StudyStamp",
     "Summary",
+    "bench_closed_loop",
     "bench_engine",
     "bench_loop",
     "bench_recipe",

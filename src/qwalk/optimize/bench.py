@@ -9,7 +9,7 @@ import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from qwalk.errors import QwalkError
 from qwalk.evaluation import DIRECTIONS
@@ -20,6 +20,7 @@ from qwalk.optimize.study import StudyConfig, snapshot
 from qwalk.optimize.workers import run_to_budget
 
 if TYPE_CHECKING:
+    import numpy as np
     from optuna.trial import FrozenTrial
 
     from qwalk.robots import Robot
@@ -27,6 +28,7 @@ if TYPE_CHECKING:
 __all__ = [
     "SECTIONS",
     "bench_agreement",
+    "bench_closed_loop",
     "bench_engine",
     "bench_loop",
     "bench_recipe",
@@ -43,6 +45,8 @@ BENCH_COMMAND = (0.2, 0.0, 0.0)
 """The command of the engine benchmark (vx [m/s], vy [m/s], wz [rad/s])."""
 WARMUP_SECONDS = 1.0
 """Simulated walking before each measured run [s]."""
+CLOSED_LOOP_REPEATS = 5
+"""Interleaved repeats of the closed-loop split in the ``loop`` section (medians are kept)."""
 
 
 def bench_engine(
@@ -96,11 +100,14 @@ def bench_engine(
 
 
 def bench_loop(robot: str = "wolfgang", seconds: float = 10.0, repeats: int = 3) -> dict:
-    """The closed loop (controller + physics) walking forward at 0.2 m/s.
+    """The walk tick by tick (controller + physics) forward at 0.2 m/s, open and closed loop.
 
-    Returns µs per control tick split into engine, IK and ``env.step`` (physics substeps plus the
-    observation), the same for raw ``mj_step`` alone (the floor), their ratios, and the real-time
-    factor. The fastest of ``repeats`` runs is kept: the machine is shared.
+    The top-level figures are the open-loop walk of :func:`qwalk.evaluation.run_walk`: µs per
+    control tick split into engine, IK and ``env.step`` (physics substeps plus the observation),
+    raw ``mj_step`` alone (the floor, from a fresh model), their ratio, and the real-time factor;
+    the fastest of ``repeats`` runs is kept. ``closed_loop`` is the stabilized controller as the
+    policy of ``QuinticWalk-v0`` (:func:`bench_closed_loop`): the tick split the closed loop's
+    speed targets are stated in.
     """
 
     from qwalk.evaluation import run_walk
@@ -122,7 +129,112 @@ def bench_loop(robot: str = "wolfgang", seconds: float = 10.0, repeats: int = 3)
         "controller_over_physics": controller_us / best.physics_us,
         "real_time_factor": best.sim_time / best.wall_time,
         "fell": best.fell,
+        "closed_loop": bench_closed_loop(robot, seconds, repeats=CLOSED_LOOP_REPEATS),
     }
+
+
+def bench_closed_loop(robot: str = "wolfgang", seconds: float = 10.0, repeats: int = 5) -> dict:
+    """``QuinticWalk-v0`` (``gymnasium.make``) walked by the stabilized :class:`WalkController`
+    (the default :class:`StabilizerConfig`) at :data:`BENCH_COMMAND`, against the bare physics.
+
+    Each repeat walks ``seconds`` from a seeded reset on one core, timing ``act`` (split by the
+    controller's own clocks into the engine with the stabilizer, and the IK) and ``env.step``;
+    then it replays the same actions through bare ``mj_step`` substeps from the same reset: the
+    physics of exactly those ticks. The two interleave, and every ratio is the median of the
+    repeats' ratios (the machine is shared, so absolute µs drift between runs).
+
+    Returns:
+        µs per tick (medians): ``engine_and_stabilizer_us``, ``ik_us``, ``controller_us``,
+        ``env_step_us``, ``bare_physics_us``, ``env_overhead_us`` (``env_step`` less the bare
+        physics: observation, info, reward, fall check, wrappers); the ratios
+        ``controller_over_physics`` and ``env_overhead_over_physics`` to the bare physics;
+        ``real_time_factor`` (simulated over wall seconds of ``act`` plus ``env.step``); ``fell``,
+        ``ticks``, ``repeats``.
+    """
+    import gymnasium
+
+    from qwalk.control import StabilizerConfig, WalkController
+    from qwalk.envs import ENV_ID
+    from qwalk.robots import load_robot
+
+    loaded = load_robot(robot)
+    env = gymnasium.make(ENV_ID, robot=loaded)
+    dt = env.unwrapped.dt
+    controller = WalkController(loaded, control_dt=dt, stabilizer=StabilizerConfig())
+    ticks = round(seconds / dt)
+    runs = []
+    for _ in range(repeats):
+        run = _closed_loop_run(env, controller, ticks)
+        actions = run.pop("actions")
+        runs.append({**run, "bare_physics_us": _bare_physics_us(env, actions)})
+    env.close()
+    median = {key: statistics.median(run[key] for run in runs) for key in runs[0] if key != "fell"}
+    return {
+        "engine_and_stabilizer_us": median["engine_us"],
+        "ik_us": median["ik_us"],
+        "controller_us": median["act_us"],
+        "env_step_us": median["step_us"],
+        "bare_physics_us": median["bare_physics_us"],
+        "env_overhead_us": median["step_us"] - median["bare_physics_us"],
+        "controller_over_physics": statistics.median(
+            run["act_us"] / run["bare_physics_us"] for run in runs
+        ),
+        "env_overhead_over_physics": statistics.median(
+            (run["step_us"] - run["bare_physics_us"]) / run["bare_physics_us"] for run in runs
+        ),
+        "real_time_factor": statistics.median(
+            dt * 1e6 / (run["act_us"] + run["step_us"]) for run in runs
+        ),
+        "fell": any(run["fell"] for run in runs),
+        "ticks": ticks,
+        "repeats": repeats,
+    }
+
+
+def _closed_loop_run(env: Any, controller: Any, ticks: int) -> dict:
+    """One timed walk of ``ticks`` from the seeded reset: µs per tick of ``act`` (and its engine
+    and IK parts) and of ``env.step``, whether it fell, and the (ticks, nu) actions sent."""
+    clock = time.perf_counter
+    controller.reset()
+    obs, _ = env.reset(seed=0, options={"command": BENCH_COMMAND})
+    actions = []
+    act_s = step_s = engine_us = ik_us = 0.0
+    fell = False
+    for _ in range(ticks):
+        start = clock()
+        action = controller.act(obs)
+        acted = clock()
+        obs, _, fell, _, _ = env.step(action)
+        step_s += clock() - acted
+        act_s += acted - start
+        engine_us += controller.engine_us
+        ik_us += controller.ik_us
+        actions.append(action)
+        if fell:
+            break
+    n = len(actions)
+    return {
+        "act_us": act_s * 1e6 / n,
+        "step_us": step_s * 1e6 / n,
+        "engine_us": engine_us / n,
+        "ik_us": ik_us / n,
+        "fell": bool(fell),
+        "actions": actions,
+    }
+
+
+def _bare_physics_us(env: Any, actions: list[np.ndarray]) -> float:
+    """µs per tick of the bare ``mj_step`` substeps through ``actions`` from the seeded reset."""
+    import mujoco
+
+    env.reset(seed=0, options={"command": BENCH_COMMAND})
+    inner = env.unwrapped
+    model, data, substeps = inner.model, inner.data, inner.n_substeps
+    start = time.perf_counter()
+    for action in actions:
+        data.ctrl[:] = action
+        mujoco.mj_step(model, data, nstep=substeps)
+    return (time.perf_counter() - start) * 1e6 / len(actions)
 
 
 def _raw_physics_us(robot: Robot, ticks: int = 500) -> float:
