@@ -143,8 +143,9 @@ class ProgressDisplay:
 def bench_table(report: dict) -> Table:
     """Flatten the nested bench report into (figure, value) rows."""
     table = Table(title="qwalk bench")
-    table.add_column("figure")
-    table.add_column("value", justify="right")
+    # The dotted names stay whole; a long value (the platform string) wraps instead.
+    table.add_column("figure", no_wrap=True)
+    table.add_column("value", justify="right", overflow="fold")
     for section, figures in report.items():
         if not isinstance(figures, dict):
             table.add_row(section, str(figures))
