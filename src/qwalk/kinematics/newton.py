@@ -52,8 +52,6 @@ class NewtonSolver:
         self._jacobian = np.zeros((12, nv))
         self._hessian = np.zeros((nv, nv))
         self._identity = np.eye(nv)
-        self._hessian_flat = self._hessian.ravel()  # views, so that no step ravels again
-        self._identity_flat = self._identity.ravel()
         self._gradient = np.zeros(nv)
         self._step = np.zeros(nv)
         self.row_weights = np.ones(12)
@@ -95,9 +93,7 @@ class NewtonSolver:
         )
         qpos, step = self._qpos, self._step
         site_jacobians(model, data, legs.site_ids, jacobian)
-        posture = self._normal_equations(
-            jacobian, error, self._identity_flat, hessian, self._hessian_flat, gradient
-        )
+        posture = self._normal_equations(jacobian, error, self._identity, hessian, gradient)
         mujoco.mju_addToScl(gradient, step, posture)
         mujoco.mju_cholFactor(hessian, 0.0)
         mujoco.mju_cholSolve(step, hessian, gradient)
@@ -141,9 +137,7 @@ class NewtonSolver:
         np.multiply(jacobian, self.row_weights[:, None], out=jacobian)
         np.multiply(error, self.row_weights, out=error)
         mujoco.mju_mulMatMat(reduced_jacobian, jacobian, reduced.expand)
-        posture = self._normal_equations(
-            reduced_jacobian, error, reduced.metric.ravel(), hessian, hessian.ravel(), gradient
-        )
+        posture = self._normal_equations(reduced_jacobian, error, reduced.metric, hessian, gradient)
         mujoco.mju_mulMatTVec(z_step, reduced.expand, step)
         mujoco.mju_addToScl(gradient, z_step, posture)
         mujoco.mju_cholFactor(hessian, 0.0)
@@ -163,21 +157,19 @@ class NewtonSolver:
         error: np.ndarray,
         metric: np.ndarray,
         hessian: np.ndarray,
-        hessian_flat: np.ndarray,
         gradient: np.ndarray,
     ) -> float:
         """The damped normal equations of a step, written into the buffers; returns ``c²``.
 
         ``hessian = JᵀJ + μ M`` with ``μ = c² + damping + lm_damping·|e|²``, ``gradient = Jᵀe``
         and the step buffer ``q* - q`` (for the posture term the caller adds, in its coordinates).
-        ``metric`` comes flat, and ``hessian`` also as a flat view (``hessian_flat``).
         """
         settings = self._settings
         posture = settings.posture_cost**2
         mujoco.mju_mulMatTMat(hessian, jacobian, jacobian)
         mujoco.mju_addToScl(
-            hessian_flat,
-            metric,
+            hessian.ravel(),
+            metric.ravel(),
             posture + settings.damping + settings.lm_damping * mujoco.mju_dot(error, error),
         )
         mujoco.mju_mulMatTVec(gradient, jacobian, error)
