@@ -33,6 +33,7 @@ class VectorWalkController:
 
     Example::
 
+        robot = qwalk.load_robot("wolfgang")
         envs = gymnasium.make_vec("QuinticWalk-v0", num_envs=4, vectorization_mode="sync")
         policy = VectorWalkController(robot, num_envs=4, control_dt=0.008)
         obs, _ = envs.reset(seed=0, options={"command": (0.2, 0.0, 0.0)})
