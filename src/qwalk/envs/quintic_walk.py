@@ -85,7 +85,7 @@ seed gives the same start. The servo targets start at the noise-free standing po
 | Parameter                   | Type              | Default    | Description               |
 |-----------------------------|-------------------|------------|---------------------------|
 | ``robot``                   | str or Robot      | "wolfgang" | name, file path or Robot  |
-| ``render_mode``             | None, "rgb_array" | None       | camera following trunk    |
+| ``render_mode``             | None, "rgb_array" | None       | frames of ``camera``      |
 | ``control_hz``              | float             | 125        | control rate [Hz]         |
 | ``command``                 | 3 floats          | (0, 0, 0)  | initial (vx, vy, wz)      |
 | ``tracking_lin_vel_weight`` | float             | 1.0        | ``w_lin``                 |
@@ -93,8 +93,14 @@ seed gives the same start. The servo targets start at the noise-free standing po
 | ``alive_weight``            | float             | 0.1        | ``w_alive``               |
 | ``tracking_sigma``          | float             | 0.25       | ``sigma`` [(m/s)²]        |
 | ``reset_noise_scale``       | float             | 0.002      | joint noise at reset [rad]|
-| ``width``, ``height``       | int               | 320, 240   | frame size [px]           |
+| ``width``, ``height``       | int               | 640, 480   | frame size [px]           |
+| ``camera``                  | str               | "track"    | "track", "fixed", "side"  |
 | ``model``                   | MjModel or None   | None       | the robot on other ground |
+
+The cameras (:data:`CAMERAS`): ``track`` follows the trunk from the front right, ``side`` follows
+it from its right-hand side at the start (the robot walks left to right), ``fixed`` stands still
+and looks at the start area. The floor shows the lines of a RoboCup KidSize field
+(:mod:`qwalk.field`), centre mark at the origin, so that the motion shows in the picture.
 
 ``model`` replaces ``robot.make_model()``: the robot's own spec with other terrain (a height
 field, a raised patch), compiled; it must hold the robot's bodies, joints, sites and sensors.
@@ -105,7 +111,8 @@ optional; ``params`` sets the standing pose of this and later resets.
 
 ## Version History
 
-* v0: first version.
+* v0: first version; frames 640 x 480 (were 320 x 240), the field lines and ``camera`` added
+  later (the physics unchanged).
 """
 
 from __future__ import annotations
@@ -125,16 +132,28 @@ from qwalk.gait import WalkParams
 from qwalk.kinematics import LegIK, standing_leg_angles
 from qwalk.robots import Robot, fill_control_history, load_robot
 
-__all__ = ["QuinticWalkEnv"]
+__all__ = ["CAMERAS", "QuinticWalkEnv"]
 
 STANDING_IK_MAX_SOLVES = 10
 """Upper bound on IK solves that bring the standing pose from the bent-knee seed to tolerance."""
 CAMERA_DISTANCE_PER_HEIGHT = 2.0
-"""Distance of the tracking camera from the trunk, in robot heights."""
+"""Distance of the tracking cameras from the trunk, in robot heights."""
 CAMERA_ELEVATION = -15.0
-"""Elevation of the tracking camera [deg] (negative: looking down)."""
+"""Elevation of the tracking cameras [deg] (negative: looking down)."""
 CAMERA_AZIMUTH = 135.0
-"""Azimuth of the tracking camera [deg] (MuJoCo convention; 135: front left of the robot)."""
+"""Azimuth of the ``track`` camera [deg] (MuJoCo convention: it looks along (cos, sin) of it, so
+135 puts it in front of the robot and to its right, at +x, -y of the start heading)."""
+SIDE_CAMERA_AZIMUTH = 90.0
+"""Azimuth of the ``side`` camera [deg]: it looks along +y, so +x runs to the right."""
+FIXED_CAMERA_DISTANCE_PER_HEIGHT = 4.0
+"""Distance of the ``fixed`` camera from its look-at point, in robot heights."""
+FIXED_CAMERA_ELEVATION = -25.0
+"""Elevation of the ``fixed`` camera [deg]: steeper, to see the field lines ahead."""
+FIXED_CAMERA_LOOKAT_PER_HEIGHT = (1.0, 0.0, 0.4)
+"""Look-at point of the ``fixed`` camera in robot heights: ahead of the start, so that the first
+metres of a forward walk stay in the picture."""
+CAMERAS = ("track", "fixed", "side")
+"""The camera choices of ``render``."""
 _RESET_OPTIONS = ("command", "params")
 _RENDER_MODES = ["rgb_array"]
 
@@ -163,11 +182,12 @@ class QuinticWalkEnv(gym.Env):
         alive_weight: float = 0.1,
         tracking_sigma: float = 0.25,
         reset_noise_scale: float = 0.002,
-        width: int = 320,
-        height: int = 240,
+        width: int = 640,
+        height: int = 480,
+        camera: str = "track",
         model: mujoco.MjModel | None = None,
     ) -> None:
-        _check_arguments(render_mode, tracking_sigma, reset_noise_scale)
+        _check_arguments(render_mode, tracking_sigma, reset_noise_scale, camera)
         self.robot = robot if isinstance(robot, Robot) else load_robot(robot)
         self.render_mode = render_mode
         self.model = self.robot.make_model() if model is None else model
@@ -190,7 +210,7 @@ class QuinticWalkEnv(gym.Env):
         self._ids = ModelIds.resolve(self.model, self.robot)
         self._falls = FallRule(reference_height=self.robot.standing_trunk_height)
         self._renderer: mujoco.Renderer | None = None
-        self._camera = _tracking_camera(self._ids.trunk, self.robot.height)
+        self._camera = _camera(camera, self._ids.trunk, self.robot.height)
         self.action_space = _action_space(self.model, self.robot)
         self.observation_space = _observation_space(self.model.nu)
 
@@ -221,11 +241,7 @@ class QuinticWalkEnv(gym.Env):
     @property
     def base_rpy(self) -> np.ndarray:
         """(3,) roll, pitch, yaw of the trunk in the world, ZYX Euler angles [rad]."""
-        w, x, y, z = self.base_quat
-        roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
-        pitch = math.asin(max(-1.0, min(1.0, 2.0 * (w * y - z * x))))
-        yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-        return np.array([roll, pitch, yaw])
+        return np.array(_rpy(*self._base_quat()))
 
     @property
     def base_lin_vel(self) -> np.ndarray:
@@ -246,7 +262,15 @@ class QuinticWalkEnv(gym.Env):
 
         The :class:`~qwalk.envs.falls.FallRule` with ``robot.standing_trunk_height`` as reference.
         """
-        return bool(self._falls.fallen(self.base_quat[None], self.base_pos[2:])[0])
+        root = self._ids.root_qpos
+        return self._falls.fallen_one(self._base_quat(), float(self.data.qpos[root + 2]))
+
+    def _base_quat(self) -> tuple[float, float, float, float]:
+        """The trunk orientation (w, x, y, z) as floats: the env's per-step figures are scalar
+        Python arithmetic, several times cheaper than numpy on 3- and 4-vectors."""
+        root = self._ids.root_qpos
+        w, x, y, z = self.data.qpos[root + 3 : root + 7].tolist()
+        return w, x, y, z
 
     def observation(self) -> dict[str, np.ndarray]:
         """The observation of the current state (new arrays; see the module docstring)."""
@@ -262,11 +286,13 @@ class QuinticWalkEnv(gym.Env):
         }
 
     def _info(self) -> dict[str, Any]:
+        quat = self._base_quat()
+        base_pos = self.base_pos
         return {
-            "base_pos": self.base_pos,
-            "base_rpy": self.base_rpy,
+            "base_pos": base_pos,
+            "base_rpy": np.array(_rpy(*quat)),
             "base_lin_vel": self.base_lin_vel,
-            "fell": self.has_fallen(),
+            "fell": self._falls.fallen_one(quat, float(base_pos[2])),
             "sim_time": float(self.data.time),
         }
 
@@ -361,36 +387,54 @@ class QuinticWalkEnv(gym.Env):
         self.data.ctrl[:] = action
         mujoco.mj_step(self.model, self.data, nstep=self.n_substeps)
         info = self._info()
-        terms = self._reward_terms(info["fell"])
+        terms = self._reward_terms(info)
         info.update(terms)
         reward = sum(terms.values())
         return self.observation(), reward, info["fell"], False, info
 
-    def _reward_terms(self, fell: bool) -> dict[str, float]:
-        """The named reward terms of the current state (see "Rewards")."""
-        yaw = self.base_rpy[2]
+    def _reward_terms(self, info: dict[str, Any]) -> dict[str, float]:
+        """The named reward terms of the state that ``info`` (of :meth:`_info`) describes (see
+        "Rewards"); its heading and velocity are not computed twice."""
+        yaw = float(info["base_rpy"][2])
         cos_yaw, sin_yaw = math.cos(yaw), math.sin(yaw)
-        vx_world, vy_world, _ = self.base_lin_vel
-        v_xy = np.array(
-            [cos_yaw * vx_world + sin_yaw * vy_world, -sin_yaw * vx_world + cos_yaw * vy_world]
-        )
-        lin_error = float(np.sum((self._command[:2] - v_xy) ** 2))
-        ang_error = float((self._command[2] - self.base_ang_vel[2]) ** 2)
+        vx_world, vy_world, _ = info["base_lin_vel"].tolist()
+        vx_cmd, vy_cmd, wz_cmd = self._command.tolist()
+        lin_error = (vx_cmd - (cos_yaw * vx_world + sin_yaw * vy_world)) ** 2 + (
+            vy_cmd - (-sin_yaw * vx_world + cos_yaw * vy_world)
+        ) ** 2
+        ang_error = (wz_cmd - self._yaw_rate()) ** 2
         return {
             "reward_tracking_lin_vel": self.tracking_lin_vel_weight
             * math.exp(-lin_error / self.tracking_sigma),
             "reward_tracking_ang_vel": self.tracking_ang_vel_weight
             * math.exp(-ang_error / self.tracking_sigma),
-            "reward_alive": 0.0 if fell else self.alive_weight,
+            "reward_alive": 0.0 if info["fell"] else self.alive_weight,
         }
+
+    def _yaw_rate(self) -> float:
+        """World z component of the trunk's angular velocity [rad/s]: the last row of the trunk
+        rotation (as ``mju_quat2Mat`` forms it) times the body-frame rate of the free joint."""
+        w, x, y, z = self._base_quat()
+        dof = self._ids.root_dof
+        wx, wy, wz = self.data.qvel[dof + 3 : dof + 6].tolist()
+        return (
+            2.0 * (x * z - w * y) * wx
+            + 2.0 * (y * z + w * x) * wy
+            + (w * w - x * x - y * y + z * z) * wz
+        )
 
     # ------------------------------------------------------------------ rendering
 
     def render(self) -> np.ndarray | None:
-        """(height, width, 3) uint8 frame of a camera following the trunk (None: no render_mode)."""
+        """(height, width, 3) uint8 frame of the env's camera (None: no render_mode)."""
         if self.render_mode is None:
             return None
         if self._renderer is None:
+            # The offscreen buffer must hold the frame (MuJoCo's default is 640 x 480); a visual
+            # setting, which the physics never reads.
+            visual = self.model.vis.global_
+            visual.offwidth = max(visual.offwidth, self.width)
+            visual.offheight = max(visual.offheight, self.height)
             self._renderer = mujoco.Renderer(self.model, self.height, self.width)
         self._renderer.update_scene(self.data, camera=self._camera)
         return self._renderer.render()
@@ -402,12 +446,22 @@ class QuinticWalkEnv(gym.Env):
             self._renderer = None
 
 
+def _rpy(w: float, x: float, y: float, z: float) -> tuple[float, float, float]:
+    """Roll, pitch, yaw (ZYX Euler angles) [rad] of the unit quaternion (w, x, y, z)."""
+    roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+    pitch = math.asin(max(-1.0, min(1.0, 2.0 * (w * y - z * x))))
+    yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    return roll, pitch, yaw
+
+
 def _check_arguments(
-    render_mode: str | None, tracking_sigma: float, reset_noise_scale: float
+    render_mode: str | None, tracking_sigma: float, reset_noise_scale: float, camera: str
 ) -> None:
     """Raise a QwalkError naming the first constructor argument out of its range."""
     if render_mode is not None and render_mode not in _RENDER_MODES:
         raise QwalkError(f"render_mode must be None or one of {_RENDER_MODES}, got {render_mode!r}")
+    if camera not in CAMERAS:
+        raise QwalkError(f"camera must be one of {list(CAMERAS)}, got {camera!r}")
     if tracking_sigma <= 0:
         raise QwalkError(f"tracking_sigma must be positive, got {tracking_sigma}")
     if reset_noise_scale < 0:
@@ -425,14 +479,22 @@ def _substeps(control_hz: float, timestep: float) -> int:
     return n_substeps
 
 
-def _tracking_camera(trunk: int, robot_height: float) -> mujoco.MjvCamera:
-    """A camera that follows body ``trunk`` from the front left, at a distance scaled by height."""
+def _camera(kind: str, trunk: int, robot_height: float) -> mujoco.MjvCamera:
+    """The camera ``kind`` of :data:`CAMERAS`, its distances scaled by the robot's height [m];
+    the tracking ones follow body ``trunk``."""
     camera = mujoco.MjvCamera()
+    if kind == "fixed":
+        camera.type = mujoco.mjtCamera.mjCAMERA_FREE
+        camera.lookat[:] = np.asarray(FIXED_CAMERA_LOOKAT_PER_HEIGHT) * robot_height
+        camera.distance = FIXED_CAMERA_DISTANCE_PER_HEIGHT * robot_height
+        camera.elevation = FIXED_CAMERA_ELEVATION
+        camera.azimuth = CAMERA_AZIMUTH
+        return camera
     camera.type = mujoco.mjtCamera.mjCAMERA_TRACKING
     camera.trackbodyid = trunk
     camera.distance = CAMERA_DISTANCE_PER_HEIGHT * robot_height
     camera.elevation = CAMERA_ELEVATION
-    camera.azimuth = CAMERA_AZIMUTH
+    camera.azimuth = SIDE_CAMERA_AZIMUTH if kind == "side" else CAMERA_AZIMUTH
     return camera
 
 

@@ -8,6 +8,10 @@ from pathlib import Path
 
 import qwalk.cli.options as options
 
+VIDEO_CAMERAS = ("track", "fixed", "side")
+"""The env's ``CAMERAS``, spelt out so that ``--help`` needs no MuJoCo import (a test checks that
+they agree)."""
+
 
 def register_robots(commands: options.Commands) -> None:
     robots = commands.add_parser("robots", help="list the built-in robots")
@@ -116,6 +120,22 @@ def register_walk(commands: options.Commands) -> None:
     options.add_cmd(walk)
     walk.add_argument("--seconds", type=float, default=10.0)
     walk.add_argument("--video", help="write an MP4 of the walk here")
+    walk.add_argument(
+        "--size",
+        nargs=2,
+        type=int,
+        metavar=("W", "H"),
+        help="video frame size in pixels (default 640 480)",
+    )
+    walk.add_argument(
+        "--camera",
+        choices=VIDEO_CAMERAS,
+        help="track: follows the robot from the front right; fixed: looks at the start area; "
+        "side: follows from the side (default track)",
+    )
+    walk.add_argument(
+        "--overlay", action="store_true", help="draw the command and achieved speed on the video"
+    )
     walk.add_argument("--seed", type=int, default=0)
     walk.add_argument(
         "--ramp",
@@ -133,12 +153,13 @@ def _run_walk(args: argparse.Namespace) -> int:
     from qwalk.evaluation import run_walk
 
     robot, params = options.load_params(args)
+    video = _video_options(args)
     report = run_walk(
         robot,
         params,
         tuple(args.cmd),
         args.seconds,
-        video=args.video,
+        video=video,
         seed=args.seed,
         stabilizer=options.stabilizer(args),
         ramp=args.ramp,
@@ -150,6 +171,26 @@ def _run_walk(args: argparse.Namespace) -> int:
     return 0
 
 
+def _video_options(args: argparse.Namespace):  # type: ignore[no-untyped-def]
+    """The ``VideoOptions`` of ``--video``, ``--size``, ``--camera`` and ``--overlay`` (None
+    without ``--video``; a QwalkError if the others come without it)."""
+    from qwalk.errors import QwalkError
+    from qwalk.evaluation.video import VideoOptions
+
+    if not args.video:
+        if args.size is not None or args.camera is not None or args.overlay:
+            raise QwalkError("--size, --camera and --overlay need --video")
+        return None
+    width, height = args.size or (640, 480)
+    return VideoOptions(
+        path=args.video,
+        width=width,
+        height=height,
+        camera=args.camera or "track",
+        overlay=args.overlay,
+    )
+
+
 def register_evaluate(commands: options.Commands) -> None:
     evaluate = commands.add_parser(
         "evaluate", help="run the paper's trial protocol on a parameter set"
@@ -158,6 +199,19 @@ def register_evaluate(commands: options.Commands) -> None:
     options.add_params(evaluate)
     evaluate.add_argument("--protocol", choices=("paper", "fast"), default="paper")
     evaluate.add_argument("--seed", type=int, default=0)
+    evaluate.add_argument(
+        "--robust",
+        type=int,
+        metavar="K",
+        help="also run the protocol on K perturbed models of the robot (its `perturbation` "
+        "ranges) and report per direction the nominal speed, their mean, worst and no-fall share",
+    )
+    evaluate.add_argument(
+        "--perturbation-seed",
+        type=int,
+        metavar="S",
+        help="seed of the perturbed models (default 0; with --robust)",
+    )
     options.add_stabilizer(evaluate)
     options.add_json(evaluate)
     evaluate.set_defaults(run=_run_evaluate)
@@ -167,6 +221,8 @@ def _run_evaluate(args: argparse.Namespace) -> int:
     from qwalk.cli.report import evaluation_table, plausibility_table
     from qwalk.evaluation import evaluate
 
+    if args.robust is not None or args.perturbation_seed is not None:
+        return _run_evaluate_robust(args)
     robot, params = options.load_params(args)
     result = evaluate(
         robot, params, protocol=args.protocol, seed=args.seed, stabilizer=options.stabilizer(args)
@@ -179,4 +235,30 @@ def _run_evaluate(args: argparse.Namespace) -> int:
     console = Console()
     console.print(evaluation_table(robot, result))
     console.print(plausibility_table(robot, result))
+    return 0
+
+
+def _run_evaluate_robust(args: argparse.Namespace) -> int:
+    from qwalk.cli.report import robust_table
+    from qwalk.errors import ParameterError
+    from qwalk.evaluation import evaluate_robust
+
+    if args.robust is None:
+        raise ParameterError("--perturbation-seed needs --robust K")
+    robot, params = options.load_params(args)
+    result = evaluate_robust(
+        robot,
+        params,
+        args.robust,
+        perturbation_seed=args.perturbation_seed or 0,
+        protocol=args.protocol,
+        seed=args.seed,
+        stabilizer=options.stabilizer(args),
+    )
+    if args.json:
+        print(json.dumps(result.to_dict(), indent=2))
+        return 0
+    from rich.console import Console
+
+    Console().print(robust_table(robot, result))
     return 0
