@@ -126,6 +126,7 @@ import numpy as np
 from gymnasium import spaces
 
 from qwalk.envs import DEFAULT_CONTROL_HZ, FallRule
+from qwalk.envs.cameras import CAMERAS, make_camera
 from qwalk.envs.model_ids import ModelIds
 from qwalk.errors import QwalkError, RobotError
 from qwalk.gait import WalkParams
@@ -136,24 +137,6 @@ __all__ = ["CAMERAS", "QuinticWalkEnv"]
 
 STANDING_IK_MAX_SOLVES = 10
 """Upper bound on IK solves that bring the standing pose from the bent-knee seed to tolerance."""
-CAMERA_DISTANCE_PER_HEIGHT = 2.0
-"""Distance of the tracking cameras from the trunk, in robot heights."""
-CAMERA_ELEVATION = -15.0
-"""Elevation of the tracking cameras [deg] (negative: looking down)."""
-CAMERA_AZIMUTH = 135.0
-"""Azimuth of the ``track`` camera [deg] (MuJoCo convention: it looks along (cos, sin) of it, so
-135 puts it in front of the robot and to its right, at +x, -y of the start heading)."""
-SIDE_CAMERA_AZIMUTH = 90.0
-"""Azimuth of the ``side`` camera [deg]: it looks along +y, so +x runs to the right."""
-FIXED_CAMERA_DISTANCE_PER_HEIGHT = 4.0
-"""Distance of the ``fixed`` camera from its look-at point, in robot heights."""
-FIXED_CAMERA_ELEVATION = -25.0
-"""Elevation of the ``fixed`` camera [deg]: steeper, to see the field lines ahead."""
-FIXED_CAMERA_LOOKAT_PER_HEIGHT = (1.0, 0.0, 0.4)
-"""Look-at point of the ``fixed`` camera in robot heights: ahead of the start, so that the first
-metres of a forward walk stay in the picture."""
-CAMERAS = ("track", "fixed", "side")
-"""The camera choices of ``render``."""
 _RESET_OPTIONS = ("command", "params")
 _RENDER_MODES = ["rgb_array"]
 
@@ -210,7 +193,7 @@ class QuinticWalkEnv(gym.Env):
         self._ids = ModelIds.resolve(self.model, self.robot)
         self._falls = FallRule(reference_height=self.robot.standing_trunk_height)
         self._renderer: mujoco.Renderer | None = None
-        self._camera = _camera(camera, self._ids.trunk, self.robot.height)
+        self._camera = make_camera(camera, self._ids.trunk, self.robot.height)
         self.action_space = _action_space(self.model, self.robot)
         self.observation_space = _observation_space(self.model.nu)
 
@@ -477,25 +460,6 @@ def _substeps(control_hz: float, timestep: float) -> int:
             f"(one physics step of {timestep} s), got {control_hz}"
         )
     return n_substeps
-
-
-def _camera(kind: str, trunk: int, robot_height: float) -> mujoco.MjvCamera:
-    """The camera ``kind`` of :data:`CAMERAS`, its distances scaled by the robot's height [m];
-    the tracking ones follow body ``trunk``."""
-    camera = mujoco.MjvCamera()
-    if kind == "fixed":
-        camera.type = mujoco.mjtCamera.mjCAMERA_FREE
-        camera.lookat[:] = np.asarray(FIXED_CAMERA_LOOKAT_PER_HEIGHT) * robot_height
-        camera.distance = FIXED_CAMERA_DISTANCE_PER_HEIGHT * robot_height
-        camera.elevation = FIXED_CAMERA_ELEVATION
-        camera.azimuth = CAMERA_AZIMUTH
-        return camera
-    camera.type = mujoco.mjtCamera.mjCAMERA_TRACKING
-    camera.trackbodyid = trunk
-    camera.distance = CAMERA_DISTANCE_PER_HEIGHT * robot_height
-    camera.elevation = CAMERA_ELEVATION
-    camera.azimuth = SIDE_CAMERA_AZIMUTH if kind == "side" else CAMERA_AZIMUTH
-    return camera
 
 
 def _action_space(model: mujoco.MjModel, robot: Robot) -> spaces.Box:
