@@ -6,10 +6,11 @@ import time
 from types import TracebackType
 
 from rich.console import Console
+from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
-from qwalk.evaluation import DIRECTIONS, EvaluationResult, RobustResult, RunRecord
+from qwalk.evaluation import DIRECTIONS, EvaluationResult, OmniReport, RobustResult, RunRecord
 from qwalk.optimize import TABLE2, StudyConfig
 from qwalk.optimize import Progress as StudyProgress
 from qwalk.robots import Robot
@@ -185,3 +186,43 @@ def _flat(figures: dict, prefix: str) -> list[tuple[str, object]]:
         else:
             rows.append((f"{prefix}.{name}", value))
     return rows
+
+
+def omni_table(report: OmniReport) -> Table:
+    """A ``rich`` table of an :class:`OmniReport`: one row per mode."""
+    limits = report.limits
+    table = Table(
+        title=f"combined commands, {report.robot}: {report.seeds} sequences x {report.seconds:g} s "
+        f"inside {report.margin:g} x the limits (fwd {limits.forward:.3f}, back "
+        f"{limits.backward:.3f}, side {limits.sideward:.3f} m/s, turn {limits.turn:.2f} rad/s)"
+    )
+    columns = (
+        "stabilizer",
+        "no fall",
+        "segments",
+        "RMS vx [m/s]",
+        "RMS vy [m/s]",
+        "RMS wz [rad/s]",
+        "planar error / speed",
+        "turn error / rate",
+        "wall [s]",
+    )
+    for column in columns:
+        # Escaped: rich would read a unit such as [m/s] as a markup tag and drop it.
+        table.add_column(escape(column), justify="left" if column == "stabilizer" else "right")
+    for mode, figures in report.modes.items():
+        rms = figures.rms_error()
+        relative = figures.relative_error()
+        table.add_row(
+            mode,
+            f"{figures.survived:.0%}",
+            str(figures.scored_segments),
+            *(("",) * 3 if rms is None else (f"{v:.3f}" for v in rms)),
+            *(("",) * 2 if relative is None else (_percent(v) for v in relative)),
+            f"{figures.wall_seconds:.0f}",
+        )
+    return table
+
+
+def _percent(ratio: float | None) -> str:
+    return "" if ratio is None else f"{ratio:.0%}"

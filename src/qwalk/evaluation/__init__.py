@@ -1,5 +1,5 @@
 """Evaluation: the paper's trial protocol and its fast ladder, the trial runner, walks with a
-report, and the push and rough-ground benchmarks.
+report, and the push, rough-ground and combined-command benchmarks.
 
 May import everything below it (``qwalk.envs`` and down); never Optuna, ``qwalk.optimize`` or the
 CLI.
@@ -12,12 +12,21 @@ on K perturbed models, :func:`evaluate_robust`), ``walk`` (one walk with a repor
 :func:`run_walk`), ``video`` (its video: size, camera, overlay), ``check`` (``qwalk
 robot-check``: what a robot is made of, and whether it stands and walks, :func:`check_robot`),
 ``search`` (what the stabilizer benchmarks share), ``push`` (push recovery), ``rough_ground``
-(walking over a bumpy height field), ``tuning`` (the PID gain search).
+(walking over a bumpy height field), ``omni`` (seeded combined-command sequences), ``tuning`` (the
+PID gain search).
 """
 
 from __future__ import annotations
 
 from qwalk.evaluation.check import RobotCheck, check_robot, standing_picture
+from qwalk.evaluation.omni import (
+    OmniLimits,
+    OmniReport,
+    command_sequence,
+    measured_limits,
+    omni_benchmark,
+    walk_sequence,
+)
 from qwalk.evaluation.plausibility import Plausibility, plausibility
 from qwalk.evaluation.protocol import (
     DIRECTIONS,
@@ -71,6 +80,8 @@ __all__ = [
     "ROBUST_OBJECTIVES",
     "DirectionStats",
     "EvaluationResult",
+    "OmniLimits",
+    "OmniReport",
     "Plausibility",
     "ProtocolConfig",
     "RobotCheck",
@@ -78,10 +89,13 @@ __all__ = [
     "RunRecord",
     "WalkReport",
     "check_robot",
+    "command_sequence",
     "evaluate",
     "evaluate_robust",
     "grass_heightfield",
     "make_heightfield_model",
+    "measured_limits",
+    "omni_benchmark",
     "plausibility",
     "push_benchmark",
     "push_curve_table",
@@ -93,4 +107,5 @@ __all__ = [
     "scalarize",
     "standing_picture",
     "tune_pid",
+    "walk_sequence",
 ]

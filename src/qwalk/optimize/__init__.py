@@ -14,6 +14,7 @@ from qwalk.optimize.baseline import (
     committed_baselines,
     compare_samplers,
     guard,
+    recorded_speeds,
     velocity_table,
     write_baseline,
 )
@@ -117,6 +118,7 @@ __all__ = [
     "open_storage",
     "open_study",
     "optimize",
+    "recorded_speeds",
     "recording_errors",
     "repeated_failure",
     "run_bench",

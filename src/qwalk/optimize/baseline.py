@@ -144,6 +144,23 @@ def _plot(study, out: Path, scalarized) -> None:  # type: ignore[no-untyped-def]
     figure.savefig(out / "history.png", dpi=90)
 
 
+def recorded_speeds(params_path: Path, robot_name: str) -> dict[str, float] | None:
+    """The four max speeds that ``summary.yaml`` records for ``params_path`` if it is a committed
+    baseline (a file named best.yaml with a summary.yaml beside it, as :func:`committed_baselines`
+    finds them); None for any other file.
+
+    Raises:
+        QwalkError: the summary beside it is of another robot.
+    """
+    summary_path = params_path.parent / "summary.yaml"
+    if params_path.name != "best.yaml" or not summary_path.is_file():
+        return None
+    summary = Summary.from_yaml(summary_path)
+    if summary.robot != robot_name:
+        raise QwalkError(f"{params_path} is {summary.robot}'s walk, not {robot_name}'s")
+    return dict(summary.max_speeds)
+
+
 def committed_baselines(root: Path = STUDIES) -> list[Path]:
     """The robot folders under ``studies/`` that hold a best.yaml and a summary.yaml."""
     return sorted(

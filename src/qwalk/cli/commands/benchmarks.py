@@ -1,4 +1,5 @@
-"""Subcommands that measure: ``bench`` (performance, baselines, push recovery) and ``tune-pid``."""
+"""Subcommands that measure: ``bench`` (performance, baselines, push recovery, combined commands)
+and ``tune-pid``."""
 
 from __future__ import annotations
 
@@ -35,12 +36,30 @@ def register_bench(commands: options.Commands) -> None:
     )
     bench.add_argument("--plot", metavar="PNG", help="draw the push survival curves here (--push)")
     bench.add_argument("--rough-trials", type=int, default=3, help="height fields (--push)")
+    bench.add_argument(
+        "--omni",
+        action="store_true",
+        help="seeded random combined (vx, vy, wz) command sequences, stabilizer off and on",
+    )
+    bench.add_argument(
+        "--params",
+        help="WalkParams YAML of --omni (default: the robot's defaults); a committed "
+        "studies/ROBOT/best.yaml takes its limits from the summary.yaml beside it",
+    )
+    bench.add_argument("--seeds", type=int, default=20, help="command sequences (--omni)")
+    bench.add_argument(
+        "--seconds", type=float, default=30.0, help="length of each sequence [s] (--omni)"
+    )
     options.add_stabilizer(bench)
     options.add_json(bench)
     bench.set_defaults(run=_run_bench)
 
 
 def _run_bench(args: argparse.Namespace) -> int:
+    if args.params and not args.omni:
+        from qwalk.errors import QwalkError
+
+        raise QwalkError("--params is for --omni")
     if args.table:
         from qwalk.optimize import velocity_table
 
@@ -48,6 +67,8 @@ def _run_bench(args: argparse.Namespace) -> int:
         return 0
     if args.push:
         return _bench_push(args)
+    if args.omni:
+        return _bench_omni(args)
     from qwalk.optimize import run_bench
 
     report = run_bench(sections=args.section, robot=args.robot)
@@ -102,6 +123,45 @@ def _bench_push(args: argparse.Namespace) -> int:
     if curve_step is not None:
         console.print(push_curve_table(push))
     console.print(rough_ground_table(rough))
+    return 0
+
+
+def _bench_omni(args: argparse.Namespace) -> int:
+    """``bench --omni``. The commands' limits are the four speeds the committed summary.yaml
+    records for a committed best.yaml (the paper's protocol, what ``qwalk guard`` checks), and
+    otherwise those of the parameters under the fast protocol, measured first."""
+    from rich.console import Console
+
+    from qwalk.cli.report import omni_table
+    from qwalk.evaluation import OmniLimits, omni_benchmark
+    from qwalk.evaluation.omni import GOAL_RELATIVE_ERROR, GOAL_SURVIVAL
+    from qwalk.optimize import recorded_speeds
+
+    robot, params = options.load_params(args)
+    speeds = recorded_speeds(Path(args.params), robot.name) if args.params else None
+    limits, source = None, ""  # None: the library measures them and names the source
+    if speeds is not None:
+        limits = OmniLimits.from_speeds(speeds)
+        source = str(Path(args.params).parent / "summary.yaml")
+    report = omni_benchmark(
+        robot,
+        limits,
+        params=params,
+        stabilizer=options.stabilizer(args),
+        seeds=args.seeds,
+        seconds=args.seconds,
+        limits_source=source,
+        on_progress=_log,
+    )
+    if args.json:
+        print(json.dumps(report.to_dict(), indent=2))
+        return 0
+    Console().print(omni_table(report))
+    print(
+        f"limits from {report.limits_source}; issue 15's goal (stabilizer on: >= "
+        f"{GOAL_SURVIVAL:.0%} without a fall, errors < {GOAL_RELATIVE_ERROR:.0%} of the "
+        f"commanded speed) met: {report.goal_met()}"
+    )
     return 0
 
 
