@@ -225,3 +225,36 @@ def test_ctrl_c_of_a_two_worker_run_is_one_line_and_exit_130(tmp_path: Path) -> 
     assert text.count("\n") == 1 and text.startswith("qwalk: interrupted"), text
     study = create_study(replace(_config(tmp_path), sampler="random", storage=url))
     assert not study.get_trials(states=(TrialState.RUNNING,)), "the parent failed them"
+
+
+@pytest.mark.slow
+def test_sigterm_of_the_parent_alone_stops_its_workers_too(tmp_path: Path) -> None:
+    # ``kill PID`` of the parent (a scheduler ending the job) reaches no worker: they used to
+    # run on to the end of their shares, unwatched.
+    url = f"journal:///{tmp_path}/t.log"
+    command = [sys.executable, "-m", "qwalk.cli", "optimize", "--robot", "wolfgang"]
+    command += ["--storage", url, "--sampler", "random", "--trials", "40", "--jobs", "2"]
+    run = subprocess.Popen(
+        command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True
+    )
+    deadline = time.monotonic() + INTERRUPT_TIMEOUT
+    while not _a_running_trial(url, "wolfgang-random") and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert run.poll() is None, "the run ended before a trial started"
+    run.send_signal(signal.SIGTERM)
+    _, stderr = run.communicate(timeout=INTERRUPT_TIMEOUT)
+    assert run.returncode == 130, stderr.decode()
+    study = create_study(replace(_config(tmp_path), sampler="random", storage=url))
+    claimed = [str(t.user_attrs.get("worker", "")) for t in study.trials]
+    workers = {int(worker.rpartition(":")[2]) for worker in claimed if worker}
+    assert workers and not [pid for pid in workers if _alive(pid)], "a worker runs on"
+    assert not study.get_trials(states=(TrialState.RUNNING,))
+    assert len(study.trials) < 40
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return True

@@ -6,6 +6,9 @@ SIGINT as a KeyboardInterrupt. Optuna fails the trial under way in the storage (
 locks are released as the exception unwinds, which a SIGTERM would not do: a journal file's lock
 would stay taken), and the worker ends quietly, its Optuna log silenced from then on. The parent
 forwards the interrupt to its workers, waits for them, fails what is still RUNNING and reports.
+A SIGTERM of the parent alone (``kill PID``, a job scheduler ending the run) takes the same way
+(:func:`sigterm_as_interrupt`): without it the workers, which are not daemons, ran on unwatched
+to the end of their shares, and nobody failed the trials they left.
 """
 
 from __future__ import annotations
@@ -19,7 +22,13 @@ from collections.abc import Iterator
 from multiprocessing.process import BaseProcess
 from types import FrameType
 
-__all__ = ["WORKER_STOP_SECONDS", "answer_sigint_once", "sigint_ignored", "stop_workers"]
+__all__ = [
+    "WORKER_STOP_SECONDS",
+    "answer_sigint_once",
+    "sigint_ignored",
+    "sigterm_as_interrupt",
+    "stop_workers",
+]
 
 WORKER_STOP_SECONDS = 30.0
 """Seconds an interrupted worker gets to fail its trial and end before it is terminated."""
@@ -43,6 +52,24 @@ def _ignoring() -> Iterator[None]:
         yield
     finally:
         signal.signal(signal.SIGINT, previous)
+
+
+@contextlib.contextmanager
+def sigterm_as_interrupt() -> Iterator[None]:
+    """Inside the block a SIGTERM raises KeyboardInterrupt, so that the parent stops its workers
+    as on Ctrl-C (in the main thread only; elsewhere signals are not ours)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGTERM, _raise_interrupt)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _raise_interrupt(signum: int, frame: FrameType | None) -> None:
+    raise KeyboardInterrupt
 
 
 def answer_sigint_once() -> None:

@@ -25,7 +25,12 @@ from qwalk.optimize.integrity import (
     recording_errors,
     repeated_failure,
 )
-from qwalk.optimize.interrupt import answer_sigint_once, sigint_ignored, stop_workers
+from qwalk.optimize.interrupt import (
+    answer_sigint_once,
+    sigint_ignored,
+    sigterm_as_interrupt,
+    stop_workers,
+)
 from qwalk.optimize.study import (
     WORKER_ATTR,
     Progress,
@@ -188,10 +193,11 @@ def optimize(
         for process in workers:
             process.start()
     try:
-        while any(process.is_alive() for process in workers):
-            if on_progress:
-                on_progress(snapshot(study))
-            time.sleep(1.0)
+        with sigterm_as_interrupt():
+            while any(process.is_alive() for process in workers):
+                if on_progress:
+                    on_progress(snapshot(study))
+                time.sleep(1.0)
     except KeyboardInterrupt:
         stop_workers(workers)
         raise
