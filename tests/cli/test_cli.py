@@ -179,6 +179,7 @@ def test_evaluate_prints_the_table_with_the_paper_value(capsys: pytest.CaptureFi
     out = capsys.readouterr().out
     assert "forward" in out and "0.48" in out, "Table 2's Wolfgang forward speed is shown"
     assert "plausibility of the best run" in out and "standing" in out
+    assert "[m/s]" in out, "the slip column keeps its unit (rich markup escaped)"
 
 
 def test_plot_writes_a_png(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:

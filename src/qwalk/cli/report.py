@@ -99,7 +99,7 @@ def plausibility_table(robot: Robot, result: EvaluationResult) -> Table:
     """Per direction (and the standing test): the plausibility figures of the best run."""
     table = Table(title=f"{robot.name}: plausibility of the best run per direction")
     for column in ("run", *PLAUSIBILITY_COLUMNS):
-        table.add_column(column)
+        table.add_column(escape(column))  # rich reads "[m/s]" as a markup tag and drops it
     for name in ("standing", *DIRECTIONS):
         best = result.best_run(name)
         label = f"{name} {best.commanded:.3g}" if best and name != "standing" else name
