@@ -8,21 +8,20 @@ import statistics
 import tempfile
 import time
 from collections.abc import Callable
-from dataclasses import replace
 from pathlib import Path
-from typing import TYPE_CHECKING, TypeVar
+from typing import TYPE_CHECKING, Any
 
 from qwalk.errors import QwalkError
 from qwalk.evaluation import DIRECTIONS
 from qwalk.gait import WalkEngine, WalkParams
 from qwalk.optimize.agreement import fast_against_paper
 from qwalk.optimize.baseline import STUDIES, Summary
+from qwalk.optimize.robust_bench import bench_robust
 from qwalk.optimize.study import StudyConfig, snapshot
 from qwalk.optimize.workers import run_to_budget
-from qwalk.robots.perturb import ModelPerturbation
-from qwalk.terrain import GRASS
 
 if TYPE_CHECKING:
+    import numpy as np
     from optuna.trial import FrozenTrial
 
     from qwalk.robots import Robot
@@ -30,6 +29,7 @@ if TYPE_CHECKING:
 __all__ = [
     "SECTIONS",
     "bench_agreement",
+    "bench_closed_loop",
     "bench_engine",
     "bench_loop",
     "bench_recipe",
@@ -38,7 +38,6 @@ __all__ = [
     "run_bench",
 ]
 
-T = TypeVar("T")
 
 RECIPE_TRIALS = 1500
 """The paper's recipe: 1000 multivariate + 500 independent MOTPE trials."""
@@ -49,6 +48,8 @@ BENCH_COMMAND = (0.2, 0.0, 0.0)
 """The command of the engine benchmark (vx [m/s], vy [m/s], wz [rad/s])."""
 WARMUP_SECONDS = 1.0
 """Simulated walking before each measured run [s]."""
+CLOSED_LOOP_REPEATS = 5
+"""Interleaved repeats of the closed-loop split in the ``loop`` section (medians are kept)."""
 
 
 def bench_engine(
@@ -102,11 +103,14 @@ def bench_engine(
 
 
 def bench_loop(robot: str = "wolfgang", seconds: float = 10.0, repeats: int = 3) -> dict:
-    """The closed loop (controller + physics) walking forward at 0.2 m/s.
+    """The walk tick by tick (controller + physics) forward at 0.2 m/s, open and closed loop.
 
-    Returns µs per control tick split into engine, IK and ``env.step`` (physics substeps plus the
-    observation), the same for raw ``mj_step`` alone (the floor), their ratios, and the real-time
-    factor. The fastest of ``repeats`` runs is kept: the machine is shared.
+    The top-level figures are the open-loop walk of :func:`qwalk.evaluation.run_walk`: µs per
+    control tick split into engine, IK and ``env.step`` (physics substeps plus the observation),
+    raw ``mj_step`` alone (the floor, from a fresh model), their ratio, and the real-time factor;
+    the fastest of ``repeats`` runs is kept. ``closed_loop`` is the stabilized controller as the
+    policy of ``QuinticWalk-v0`` (:func:`bench_closed_loop`): the tick split the closed loop's
+    speed targets are stated in.
     """
 
     from qwalk.evaluation import run_walk
@@ -128,7 +132,112 @@ def bench_loop(robot: str = "wolfgang", seconds: float = 10.0, repeats: int = 3)
         "controller_over_physics": controller_us / best.physics_us,
         "real_time_factor": best.sim_time / best.wall_time,
         "fell": best.fell,
+        "closed_loop": bench_closed_loop(robot, seconds, repeats=CLOSED_LOOP_REPEATS),
     }
+
+
+def bench_closed_loop(robot: str = "wolfgang", seconds: float = 10.0, repeats: int = 5) -> dict:
+    """``QuinticWalk-v0`` (``gymnasium.make``) walked by the stabilized :class:`WalkController`
+    (the default :class:`StabilizerConfig`) at :data:`BENCH_COMMAND`, against the bare physics.
+
+    Each repeat walks ``seconds`` from a seeded reset on one core, timing ``act`` (split by the
+    controller's own clocks into the engine with the stabilizer, and the IK) and ``env.step``;
+    then it replays the same actions through bare ``mj_step`` substeps from the same reset: the
+    physics of exactly those ticks. The two interleave, and every ratio is the median of the
+    repeats' ratios (the machine is shared, so absolute µs drift between runs).
+
+    Returns:
+        µs per tick (medians): ``engine_and_stabilizer_us``, ``ik_us``, ``controller_us``,
+        ``env_step_us``, ``bare_physics_us``, ``env_overhead_us`` (``env_step`` less the bare
+        physics: observation, info, reward, fall check, wrappers); the ratios
+        ``controller_over_physics`` and ``env_overhead_over_physics`` to the bare physics;
+        ``real_time_factor`` (simulated over wall seconds of ``act`` plus ``env.step``); ``fell``,
+        ``ticks``, ``repeats``.
+    """
+    import gymnasium
+
+    from qwalk.control import StabilizerConfig, WalkController
+    from qwalk.envs import ENV_ID
+    from qwalk.robots import load_robot
+
+    loaded = load_robot(robot)
+    env = gymnasium.make(ENV_ID, robot=loaded)
+    dt = env.unwrapped.dt
+    controller = WalkController(loaded, control_dt=dt, stabilizer=StabilizerConfig())
+    ticks = round(seconds / dt)
+    runs = []
+    for _ in range(repeats):
+        run = _closed_loop_run(env, controller, ticks)
+        actions = run.pop("actions")
+        runs.append({**run, "bare_physics_us": _bare_physics_us(env, actions)})
+    env.close()
+    median = {key: statistics.median(run[key] for run in runs) for key in runs[0] if key != "fell"}
+    return {
+        "engine_and_stabilizer_us": median["engine_us"],
+        "ik_us": median["ik_us"],
+        "controller_us": median["act_us"],
+        "env_step_us": median["step_us"],
+        "bare_physics_us": median["bare_physics_us"],
+        "env_overhead_us": median["step_us"] - median["bare_physics_us"],
+        "controller_over_physics": statistics.median(
+            run["act_us"] / run["bare_physics_us"] for run in runs
+        ),
+        "env_overhead_over_physics": statistics.median(
+            (run["step_us"] - run["bare_physics_us"]) / run["bare_physics_us"] for run in runs
+        ),
+        "real_time_factor": statistics.median(
+            dt * 1e6 / (run["act_us"] + run["step_us"]) for run in runs
+        ),
+        "fell": any(run["fell"] for run in runs),
+        "ticks": ticks,
+        "repeats": repeats,
+    }
+
+
+def _closed_loop_run(env: Any, controller: Any, ticks: int) -> dict:
+    """One timed walk of ``ticks`` from the seeded reset: µs per tick of ``act`` (and its engine
+    and IK parts) and of ``env.step``, whether it fell, and the (ticks, nu) actions sent."""
+    clock = time.perf_counter
+    controller.reset()
+    obs, _ = env.reset(seed=0, options={"command": BENCH_COMMAND})
+    actions = []
+    act_s = step_s = engine_us = ik_us = 0.0
+    fell = False
+    for _ in range(ticks):
+        start = clock()
+        action = controller.act(obs)
+        acted = clock()
+        obs, _, fell, _, _ = env.step(action)
+        step_s += clock() - acted
+        act_s += acted - start
+        engine_us += controller.engine_us
+        ik_us += controller.ik_us
+        actions.append(action)
+        if fell:
+            break
+    n = len(actions)
+    return {
+        "act_us": act_s * 1e6 / n,
+        "step_us": step_s * 1e6 / n,
+        "engine_us": engine_us / n,
+        "ik_us": ik_us / n,
+        "fell": bool(fell),
+        "actions": actions,
+    }
+
+
+def _bare_physics_us(env: Any, actions: list[np.ndarray]) -> float:
+    """µs per tick of the bare ``mj_step`` substeps through ``actions`` from the seeded reset."""
+    import mujoco
+
+    env.reset(seed=0, options={"command": BENCH_COMMAND})
+    inner = env.unwrapped
+    model, data, substeps = inner.model, inner.data, inner.n_substeps
+    start = time.perf_counter()
+    for action in actions:
+        data.ctrl[:] = action
+        mujoco.mj_step(model, data, nstep=substeps)
+    return (time.perf_counter() - start) * 1e6 / len(actions)
 
 
 def _raw_physics_us(robot: Robot, ticks: int = 500) -> float:
@@ -285,84 +394,6 @@ def bench_agreement(robot: str = "wolfgang", trials: int = 200, jobs: int = 2) -
     storage = f"journal:///{journal}"
     figures = fast_against_paper(robot, f"{robot}-recipe", storage, trials=trials, jobs=jobs)
     return {"robot": robot, **figures.to_dict()}
-
-
-ROBUST_MODELS = 8
-"""Perturbed models of the ``robust`` section: issue 14's K."""
-NARROW_PERTURBATION = ModelPerturbation(
-    mass_scale=(0.99, 1.01),
-    trunk_com_offset=(0.0, 0.0),
-    payload_share=(0.0, 0.0),
-    friction=(GRASS.friction[0], GRASS.friction[0]),
-    stall_torque_scale=(1.0, 1.0),
-    no_load_speed_scale=(1.0, 1.0),
-    kp_scale=(1.0, 1.0),
-    latency_ticks=(0.0, 0.0),
-    joint_offset=(0.0, 0.0),
-)
-"""Masses ±1 % and nothing else: every model climbs the nominal's ladder, the costliest case
-(with the default ranges most models fall early)."""
-
-
-def bench_robust(robot: str = "wolfgang", count: int = ROBUST_MODELS, seed: int = 0) -> dict:
-    """``qwalk evaluate --robust count`` against a nominal ``qwalk evaluate`` of the same
-    parameters (the robot's committed ``best.yaml``, else its defaults; paper protocol), with the
-    robot's perturbation ranges and with :data:`NARROW_PERTURBATION`.
-
-    Each case is measured side by side in one process after a warm-up (a robot load and a model
-    build): nominal, robust, nominal again, so that the ratio sets the robust run against the
-    mean of the two nominal ones. Wall and CPU seconds both (the machine is shared), simulated
-    and physics seconds, both per simulated second (perturbed models fall at their own rungs, so
-    they simulate other seconds than the nominal one), and the share of walk plans the models
-    shared.
-    """
-    from qwalk.robots import load_robot
-
-    loaded = load_robot(robot)
-    best = STUDIES / robot / "best.yaml"
-    params = WalkParams.from_yaml(best) if best.is_file() else loaded.default_params
-    loaded.make_model()
-    narrow = replace(loaded, perturbation=NARROW_PERTURBATION)
-    return {
-        "robot": robot,
-        "params": str(best) if best.is_file() else "defaults",
-        "models": count,
-        "robot_ranges": _robust_case(loaded, params, count, seed),
-        "narrow_ranges": _robust_case(narrow, params, count, seed),
-    }
-
-
-def _robust_case(robot: Robot, params: WalkParams, count: int, seed: int) -> dict:
-    """One case of :func:`bench_robust`."""
-    from qwalk.evaluation import evaluate, evaluate_robust
-
-    nominal, wall_a, cpu_a = _timed(lambda: evaluate(robot, params))
-    robust, wall, cpu = _timed(
-        lambda: evaluate_robust(robot, params, count, perturbation_seed=seed)
-    )
-    _, wall_b, cpu_b = _timed(lambda: evaluate(robot, params))
-    nominal_wall, nominal_cpu = (wall_a + wall_b) / 2, (cpu_a + cpu_b) / 2
-    return {
-        "nominal_wall_s": nominal_wall,
-        "robust_wall_s": wall,
-        "wall_ratio": wall / nominal_wall,
-        "cpu_ratio": cpu / nominal_cpu,
-        "nominal_sim_s": nominal.sim_seconds,
-        "robust_sim_s": robust.sim_seconds,
-        "physics_ratio": robust.physics_seconds / nominal.physics_seconds,
-        "wall_per_sim_s_ratio": wall / robust.sim_seconds / (nominal_wall / nominal.sim_seconds),
-        "cpu_per_sim_s_ratio": cpu / robust.sim_seconds / (nominal_cpu / nominal.sim_seconds),
-        "plans_shared": robust.shared_plans / max(1, robust.plans),
-        "nominal_scalarized": nominal.scalarized,
-        "robust_mean_scalarized": robust.stats()["scalarized"].mean,
-    }
-
-
-def _timed(run: Callable[[], T]) -> tuple[T, float, float]:
-    """(result, wall [s], CPU [s]) of ``run()``."""
-    wall, cpu = time.perf_counter(), time.process_time()
-    result = run()
-    return result, time.perf_counter() - wall, time.process_time() - cpu
 
 
 SECTIONS: dict[str, Callable[..., dict]] = {
