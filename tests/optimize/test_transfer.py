@@ -9,9 +9,11 @@ from pathlib import Path
 
 import optuna
 import pytest
+from rich.console import Console
 
 from _cli import one_line_error
 from qwalk.cli.main import main
+from qwalk.cli.report import breakdown_table, transfer_table
 from qwalk.errors import ParameterError, QwalkError
 from qwalk.evaluation import DIRECTIONS, ProtocolConfig, SpeedCap
 from qwalk.evaluation.robust import draw_perturbations
@@ -142,6 +144,11 @@ def test_one_factor_runs_each_end_as_a_model() -> None:
     assert transfer.labels == ("friction 0.35", "friction 0.8")
     assert transfer.result.perturbation_seed is None
     assert [p.friction for p in transfer.result.perturbations] == [0.35, 0.8]
+    console = Console(record=True, width=160)
+    console.print(transfer_table(narrow, [transfer]))
+    console.print(breakdown_table(narrow, transfer))
+    text = console.export_text()
+    assert "the ends of the ranges" in text and "friction 0.35" in text and "[1] default" in text
 
 
 def test_the_default_parameter_sets_are_the_committed_ones(tmp_path: Path) -> None:
