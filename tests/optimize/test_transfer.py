@@ -147,7 +147,7 @@ def test_one_factor_runs_each_end_as_a_model() -> None:
     console = Console(record=True, width=160)
     console.print(transfer_table(narrow, [transfer]))
     console.print(breakdown_table(narrow, transfer))
-    text = console.export_text()
+    text = " ".join(console.export_text().split())  # titles and captions wrap to the table
     assert "the ends of the ranges" in text and "friction 0.35" in text and "[1] default" in text
 
 
