@@ -25,7 +25,9 @@ config. In the model's standing pose (keyframe ``stand`` or ``home``, else ``qpo
 - position actuators are kept, torque motors become position servos, and every actuated joint gets
   the servo model (stall torque, no-load speed) by the rules of :mod:`.actuators`;
 - default walk parameters and search ranges are derived from the kinematics
-  (:mod:`qwalk.robots.derive`), as for a URDF.
+  (:mod:`qwalk.robots.derive`), as for a URDF;
+- kept leg servos too soft to hold that derived standing pose under the robot's weight are
+  stiffened, all by one factor (:func:`.actuators.standing_gains`).
 
 A config YAML given with ``load_robot(path, config=...)`` or ``--robot-config`` has the last
 word, with the keys of the URDF override file (:data:`qwalk.robots.overrides.OVERRIDE_KEYS`;

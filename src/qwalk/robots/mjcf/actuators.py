@@ -16,12 +16,21 @@ or a torque ``motor`` (made a position servo). Each actuated joint gets the serv
   unlimited), and, if its joint has no armature, ``ARMATURE_PER_TORQUE × stall torque`` (the URDF
   import's rules).
 
+Kept position servos of the legs too soft to hold the derived standing pose are stiffened
+(:func:`standing_gains`): the robot's weight, shared by the two soles and pushing up along each
+sole's normal, loads each leg joint with ``τ = |Jᵀ f|`` in the standing pose (``J`` the
+Jacobian of the sole site). Where that load would sag some joint more than
+:data:`MAX_STANDING_SAG` (``τ / kp``), every kept leg servo's ``kp`` is scaled by the factor
+that brings the worst one to it, so that the model's balance of gains between hip, knee and
+ankle holds, each at most to ``stall torque / MIN_SATURATION_ERROR``. A ``kp`` is never lowered.
+
 The override keys ``effort`` (stall torque), ``velocity`` (no-load speed), ``kp`` (of a motor
 made servo) and ``armature`` take one number or ``{joint: number}``.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -35,7 +44,28 @@ from qwalk.robots.servos import ServoModel
 from qwalk.robots.urdf.limits import DEFAULT_EFFORT_PER_WEIGHT, DEFAULT_RANGE, DEFAULT_VELOCITY
 from qwalk.robots.urdf.spec import ARMATURE_PER_TORQUE, SERVO_SATURATION_ERROR, per_joint_servos
 
-__all__ = ["MotorServo", "Servo", "convert_motors", "servo_model", "servos"]
+__all__ = [
+    "MAX_STANDING_SAG",
+    "MIN_SATURATION_ERROR",
+    "MotorServo",
+    "Servo",
+    "convert_motors",
+    "servo_model",
+    "servos",
+    "standing_gains",
+    "stiffen",
+]
+
+MAX_STANDING_SAG = 0.05
+"""[rad] Largest static sag of a kept leg position servo under the standing load. A sagging knee
+tilts the trunk back, which loads the knee more: the Menagerie Apollo (81 kg, knee kp 606 N m/rad
+in its derived 1.47 rad crouch) sagged 0.09 rad at the knee and fell backwards within 2.4 s
+standing; the Unitree G1 (kp 500, 0.044 rad measured) stands and walks as it is. One factor
+for the whole leg: the Apollo with only its knees stiffened stood but fell walking at 0.15 m/s
+(41 % of the distance); knees and hip pitch together walked."""
+MIN_SATURATION_ERROR = 0.05
+"""[rad] A stiffened servo still reaches its stall torque no sooner than this far from its
+target: a stiffer one would act as a switch (its force range clips it all the same)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -165,6 +195,58 @@ def convert_motors(spec: mujoco.MjSpec, motors: tuple[MotorServo, ...]) -> None:
         actuator.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
         if motor.armature is not None:
             spec.joint(motor.joint).armature = motor.armature
+
+
+def standing_gains(
+    model: mujoco.MjModel,
+    pose: Mapping[str, float],
+    legs: Mapping[str, Sequence[str]],
+    soles: Mapping[str, str],
+    found: Mapping[str, Servo],
+    motors: Sequence[MotorServo],
+) -> dict[str, float]:
+    """Leg joint -> the raised ``kp`` [N m/rad] of the kept position servos when one of them is
+    too soft to hold the standing ``pose`` (joint -> angle [rad]) within
+    :data:`MAX_STANDING_SAG` (module docstring); empty when none is.
+
+    ``model`` is the robot as built (its servos in place); the joints of ``motors`` are left
+    out (their ``kp`` is the motors' rule, or the config's).
+    """
+    data = mujoco.MjData(model)
+    for name, angle in pose.items():
+        data.qpos[model.joint(name).qposadr[0]] = angle
+    mujoco.mj_kinematics(model, data)
+    mujoco.mj_comPos(model, data)
+    sole_load = float(model.body_subtreemass[0] * -model.opt.gravity[2]) / len(legs)
+    actuators = {int(model.actuator_trnid[i, 0]): i for i in range(model.nu)}
+    made = {motor.joint for motor in motors}
+    own, load = {}, {}
+    for side, joints in legs.items():
+        site = model.site(soles[side]).id
+        jacobian = np.zeros((3, model.nv))
+        mujoco.mj_jacSite(model, data, jacobian, None, site)
+        force = sole_load * data.site_xmat[site].reshape(3, 3)[:, 2]
+        for joint in joints:
+            i = actuators[model.joint(joint).id]
+            if joint not in made and _is_position(model, i):
+                own[joint] = float(model.actuator_gainprm[i, 0])
+                load[joint] = abs(float(jacobian[:, model.joint(joint).dofadr[0]] @ force))
+    scale = max((load[j] / MAX_STANDING_SAG / own[j] for j in own), default=1.0)
+    if scale <= 1.0:
+        return {}
+    return {
+        joint: max(kp, min(scale * kp, found[joint].stall_torque / MIN_SATURATION_ERROR))
+        for joint, kp in own.items()
+    }
+
+
+def stiffen(spec: mujoco.MjSpec, gains: Mapping[str, float]) -> None:
+    """Set the ``kp`` of the position servos of the joints of ``gains`` (in place)."""
+    for actuator in spec.actuators:
+        if actuator.target in gains:
+            kp = gains[actuator.target]
+            actuator.gainprm[0] = kp
+            actuator.biasprm[1] = -kp
 
 
 def servo_model(name: str, found: dict[str, Servo]) -> ServoModel:

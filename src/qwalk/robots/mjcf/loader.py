@@ -3,11 +3,14 @@
 read and prepare the spec (:func:`prepared_spec`) → compile it in the standing pose → detect
 trunk, legs, soles and IMU (:mod:`~qwalk.robots.mjcf.detect`) → the servos
 (:mod:`~qwalk.robots.mjcf.actuators`) → the generic steps of :mod:`qwalk.robots.build` →
-derive the defaults (:func:`qwalk.robots.derive.derive_robot`), the config having the last word.
+derive the defaults (:func:`qwalk.robots.derive.derive_robot`), the config having the last word →
+stiffen the leg servos too soft for the derived standing pose
+(:func:`~qwalk.robots.mjcf.actuators.standing_gains`).
 """
 
 from __future__ import annotations
 
+from dataclasses import replace
 from functools import partial
 from pathlib import Path
 from typing import Any
@@ -25,7 +28,15 @@ from qwalk.robots.build import (
     strip_visual_meshes,
 )
 from qwalk.robots.derive import derive_robot
-from qwalk.robots.mjcf.actuators import MotorServo, convert_motors, servo_model, servos
+from qwalk.robots.mjcf.actuators import (
+    MotorServo,
+    Servo,
+    convert_motors,
+    servo_model,
+    servos,
+    standing_gains,
+    stiffen,
+)
 from qwalk.robots.mjcf.detect import (
     Foot,
     collision_geoms,
@@ -54,13 +65,17 @@ def _read(path: Path) -> mujoco.MjSpec:
     return spec
 
 
-def prepared_spec(path: Path, motors: tuple[MotorServo, ...] = ()) -> mujoco.MjSpec:
+def prepared_spec(
+    path: Path, motors: tuple[MotorServo, ...] = (), gains: dict[str, float] | None = None
+) -> mujoco.MjSpec:
     """The MJCF's spec made ready for the generic build steps: collisions enabled, the
-    keyframes dropped (qwalk places the robot itself), the ``motors`` made position servos."""
+    keyframes dropped (qwalk places the robot itself), the ``motors`` made position servos,
+    the position servos of ``gains`` (joint -> kp [N m/rad]) stiffened."""
     spec = _read(path)
     for key in list(spec.keys):
         spec.delete(key)
     convert_motors(spec, motors)
+    stiffen(spec, gains or {})
     return spec
 
 
@@ -130,7 +145,25 @@ def load_mjcf_robot(path: str | Path, config: str | Path | None = None) -> Robot
             servos=servo_model(name, found),
         ),
     )
-    return derive_robot(finalize_robot(robot), overrides, path, where)
+    robot = derive_robot(finalize_robot(robot), overrides, path, where)
+    return _stiffened(robot, motors, found)
+
+
+def _stiffened(robot: Robot, motors: tuple[MotorServo, ...], found: dict[str, Servo]) -> Robot:
+    """``robot`` with the kept leg position servos that are too soft for its derived standing
+    pose stiffened (:func:`~qwalk.robots.mjcf.actuators.standing_gains`)."""
+    gains = standing_gains(
+        robot.make_spec().compile(),
+        {**robot.ik_seed, **robot.arm_pose},
+        robot.leg_joints,
+        robot.sole_sites,
+        found,
+        motors,
+    )
+    if not gains:
+        return robot
+    builder = partial(prepared_spec, robot.model_path, motors, gains)
+    return replace(robot, model_source=replace(robot.model_source, builder=builder))
 
 
 def _feet(
