@@ -20,7 +20,7 @@ from qwalk.envs import QuinticWalkEnv
 from qwalk.errors import RobotError
 from qwalk.evaluation import run_walk
 from qwalk.robots import SERVO_SATURATION_ERROR, Robot, load_robot
-from qwalk.robots.mjcf.actuators import MAX_STANDING_SAG, standing_gains
+from qwalk.robots.mjcf.actuators import max_standing_sag, standing_gains
 
 pytestmark = needs_menagerie
 
@@ -85,52 +85,32 @@ def test_apollo_detection(apollo: Robot) -> None:
     assert apollo.rated_speeds["l_knee_fe"] == pytest.approx(336.0 / 46.0)
 
 
+def _max_sag(robot: Robot) -> float:
+    return max_standing_sag(robot.foot_size[0], robot.default_params.trunk_height)
+
+
 def test_apollo_leg_servos_are_stiffened_for_its_weight(apollo: Robot) -> None:
     # Its own gains (knee 606 N m/rad) let the derived crouch sag the knee 0.09 rad: every leg
-    # servo is scaled by one factor, which brings the worst standing sag to MAX_STANDING_SAG.
+    # servo is scaled by one factor, which brings the worst standing sag to max_standing_sag.
     model = apollo.make_model()
     own = {"l_hip_ie": 595, "l_hip_aa": 1880, "l_hip_fe": 1047, "l_knee_fe": 606, "r_ankle_pd": 882}
     scales = {j: model.actuator_gainprm[model.actuator(j).id, 0] / kp for j, kp in own.items()}
     assert min(scales.values()) == pytest.approx(max(scales.values()))
-    assert scales["l_knee_fe"] == pytest.approx(2.3, abs=0.05)  # the README quotes it
+    assert scales["l_knee_fe"] == pytest.approx(3.1, abs=0.05)  # the README quotes it
     knee = model.actuator("l_knee_fe").id
     assert model.actuator_biasprm[knee, 1] == -model.actuator_gainprm[knee, 0]
     # The arms and the waist keep the model's gains.
     assert model.actuator_gainprm[model.actuator("torso_pitch").id, 0] == 1525.0
     more = standing_gains(
-        apollo.make_model(),
+        model,
         {**apollo.ik_seed, **apollo.arm_pose},
         apollo.leg_joints,
         apollo.sole_sites,
         {},
         (),
+        _max_sag(apollo),
     )
     assert more == {}, "stiffened once, the robot needs no more"
-
-
-SETTLE_SECONDS = 1.5
-"""[s] Time a standing robot takes to settle on its servos' sag."""
-
-
-@pytest.mark.slow
-def test_apollo_stands(apollo: Robot) -> None:
-    env = QuinticWalkEnv(apollo)
-    controller = WalkController(apollo, control_dt=env.dt)
-    controller.stop = True
-    obs, info = env.reset(seed=0)
-    start, settled = info["base_pos"], None
-    for tick in range(round(3.0 / env.dt)):
-        obs, _, fell, _, info = env.step(controller.act(obs))
-        assert not fell
-        if tick == round(SETTLE_SECONDS / env.dt):
-            settled = info["base_pos"]
-    # It sinks and leans back 2 cm while its knees take the load, then stands still.
-    assert abs(info["base_pos"] - start).max() < 1.5 * STAND_DRIFT
-    assert abs(info["base_pos"] - settled).max() < 0.1 * STAND_DRIFT
-    knee = env.model.actuator("l_knee_fe").id
-    sag = env.data.ctrl[knee] - env.data.qpos[env.model.joint("l_knee_fe").qposadr[0]]
-    assert abs(sag) < 1.2 * MAX_STANDING_SAG
-    env.close()
 
 
 def _stands(robot: Robot) -> None:
@@ -154,6 +134,12 @@ def test_g1_stands(g1: Robot) -> None:
 
 
 @pytest.mark.slow
+def test_apollo_stands(apollo: Robot) -> None:
+    # With the Menagerie's gains it fell backwards within 2.4 s.
+    _stands(apollo)
+
+
+@pytest.mark.slow
 def test_g1_walks_with_no_config(g1: Robot) -> None:
     report = run_walk(g1, None, COMMAND, SECONDS)
     assert not report.fell
@@ -165,6 +151,12 @@ def test_apollo_walks_with_no_config(apollo: Robot) -> None:
     report = run_walk(apollo, None, COMMAND, SECONDS)
     assert not report.fell
     assert report.displacement[0] >= MIN_SHARE * COMMAND[0] * SECONDS
+
+
+@pytest.mark.slow
+def test_apollo_walks_in_place(apollo: Robot) -> None:
+    # With its knees sagging 0.05 rad it walked at 0.15 m/s but fell stepping in place.
+    assert not run_walk(apollo, None, (0.0, 0.0, 0.0), SECONDS).fell
 
 
 def _motor_g1(folder: Path) -> Path:

@@ -20,7 +20,7 @@ Kept position servos of the legs too soft to hold the derived standing pose are 
 (:func:`standing_gains`): the robot's weight, shared by the two soles and pushing up along each
 sole's normal, loads each leg joint with ``τ = |Jᵀ f|`` in the standing pose (``J`` the
 Jacobian of the sole site). Where that load would sag some joint more than
-:data:`MAX_STANDING_SAG` (``τ / kp``), every kept leg servo's ``kp`` is scaled by the factor
+:func:`max_standing_sag` (``τ / kp``), every kept leg servo's ``kp`` is scaled by the factor
 that brings the worst one to it, so that the model's balance of gains between hip, knee and
 ankle holds, each at most to ``stall torque / MIN_SATURATION_ERROR``. A ``kp`` is never lowered.
 
@@ -45,24 +45,28 @@ from qwalk.robots.urdf.limits import DEFAULT_EFFORT_PER_WEIGHT, DEFAULT_RANGE, D
 from qwalk.robots.urdf.spec import ARMATURE_PER_TORQUE, SERVO_SATURATION_ERROR, per_joint_servos
 
 __all__ = [
-    "MAX_STANDING_SAG",
+    "MAX_SAG_SHIFT",
     "MIN_SATURATION_ERROR",
     "MotorServo",
     "Servo",
     "convert_motors",
+    "max_standing_sag",
     "servo_model",
     "servos",
     "standing_gains",
     "stiffen",
 ]
 
-MAX_STANDING_SAG = 0.05
-"""[rad] Largest static sag of a kept leg position servo under the standing load. A sagging knee
-tilts the trunk back, which loads the knee more: the Menagerie Apollo (81 kg, knee kp 606 N m/rad
-in its derived 1.47 rad crouch) sagged 0.09 rad at the knee and fell backwards within 2.4 s
-standing; the Unitree G1 (kp 500, 0.044 rad measured) stands and walks as it is. One factor
-for the whole leg: the Apollo with only its knees stiffened stood but fell walking at 0.15 m/s
-(41 % of the distance); knees and hip pitch together walked."""
+MAX_SAG_SHIFT = 0.35
+"""Largest shift of the trunk by the static sag of the leg servos under the standing load, per
+half sole length (:func:`max_standing_sag`). A sagging knee tilts the trunk back, which loads
+the knee more: the Menagerie Apollo (81 kg, knee kp 606 N m/rad in its derived 1.47 rad crouch,
+trunk 0.92 m above 0.20 m soles) sagged 0.09 rad (0.83 of its half sole) and fell backwards
+within 2.4 s standing; with 0.05 rad it walked at 0.15 m/s but fell walking in place, with
+0.03 to 0.04 rad it walked both in place and at 0.15 m/s. The Unitree G1 (kp 500, 0.044 rad
+measured, trunk 0.67 m above 0.18 m soles: 0.33) walks as it is and fell at 0.15 m/s with its
+gains raised 12 %. One factor for the whole leg: the Apollo with only its knees stiffened
+stood but fell walking (41 % of the distance); knees and hip pitch together walked."""
 MIN_SATURATION_ERROR = 0.05
 """[rad] A stiffened servo still reaches its stall torque no sooner than this far from its
 target: a stiffer one would act as a switch (its force range clips it all the same)."""
@@ -197,6 +201,13 @@ def convert_motors(spec: mujoco.MjSpec, motors: tuple[MotorServo, ...]) -> None:
             spec.joint(motor.joint).armature = motor.armature
 
 
+def max_standing_sag(foot_length: float, trunk_height: float) -> float:
+    """[rad] Largest static sag of a kept leg servo: a joint's sag turns the body above it, the
+    trunk by up to ``sag × trunk_height`` [m]; that shift is held to :data:`MAX_SAG_SHIFT` of
+    the half ``foot_length`` [m], the centre of mass's margin before the robot tips over."""
+    return MAX_SAG_SHIFT * foot_length / 2.0 / trunk_height
+
+
 def standing_gains(
     model: mujoco.MjModel,
     pose: Mapping[str, float],
@@ -204,10 +215,11 @@ def standing_gains(
     soles: Mapping[str, str],
     found: Mapping[str, Servo],
     motors: Sequence[MotorServo],
+    max_sag: float,
 ) -> dict[str, float]:
     """Leg joint -> the raised ``kp`` [N m/rad] of the kept position servos when one of them is
-    too soft to hold the standing ``pose`` (joint -> angle [rad]) within
-    :data:`MAX_STANDING_SAG` (module docstring); empty when none is.
+    too soft to hold the standing ``pose`` (joint -> angle [rad]) within ``max_sag`` [rad]
+    (:func:`max_standing_sag`, module docstring); empty when none is.
 
     ``model`` is the robot as built (its servos in place); the joints of ``motors`` are left
     out (their ``kp`` is the motors' rule, or the config's).
@@ -231,7 +243,7 @@ def standing_gains(
             if joint not in made and _is_position(model, i):
                 own[joint] = float(model.actuator_gainprm[i, 0])
                 load[joint] = abs(float(jacobian[:, model.joint(joint).dofadr[0]] @ force))
-    scale = max((load[j] / MAX_STANDING_SAG / own[j] for j in own), default=1.0)
+    scale = max((load[j] / max_sag / own[j] for j in own), default=1.0)
     if scale <= 1.0:
         return {}
     return {

@@ -32,6 +32,7 @@ from qwalk.robots.mjcf.actuators import (
     MotorServo,
     Servo,
     convert_motors,
+    max_standing_sag,
     servo_model,
     servos,
     standing_gains,
@@ -159,6 +160,7 @@ def _stiffened(robot: Robot, motors: tuple[MotorServo, ...], found: dict[str, Se
         robot.sole_sites,
         found,
         motors,
+        max_standing_sag(robot.foot_size[0], robot.default_params.trunk_height),
     )
     if not gains:
         return robot
