@@ -2,10 +2,17 @@
 
 from __future__ import annotations
 
+import argparse
+import re
+import shutil
+from pathlib import Path
+
 import pytest
 
+import qwalk.cli.options as options
 from qwalk.control import PIDGains, StabilizerConfig, stabilizer_config
-from qwalk.errors import ParameterError
+from qwalk.errors import ParameterError, RobotError
+from qwalk.robots import Robot, load_robot, models_dir
 
 
 def test_config_yaml_round_trip(tmp_path) -> None:
@@ -76,3 +83,40 @@ def test_cli_settings() -> None:
 def test_direct_construction_names_the_field() -> None:
     with pytest.raises(ParameterError, match="'i_clamp': = -1 is outside"):
         PIDGains(i_clamp=-1.0)
+
+
+def _robot_with(tmp_path: Path, section: str) -> Robot:
+    folder = tmp_path / "wolfgang"
+    shutil.copytree(models_dir() / "wolfgang", folder)
+    meta = folder / "robot.yaml"
+    text = re.sub(r"(?ms)^stabilizer:.*?(?=^\S|\Z)", "", meta.read_text())
+    meta.write_text(text + f"\nstabilizer:\n{section}")
+    return load_robot(folder)
+
+
+def test_a_robot_yaml_section_sets_the_robots_stabilizer_defaults(tmp_path: Path) -> None:
+    robot = _robot_with(tmp_path, "  pid:\n    roll: {p: 0.02, d: 0.01}\n")
+    defaults = StabilizerConfig.for_robot(robot)
+    assert defaults == StabilizerConfig().replace({"pid.roll.p": 0.02, "pid.roll.d": 0.01})
+    # What a command with --stabilizer-set or a partial --stabilizer file starts from.
+    changed = stabilizer_config(None, ["pid.pitch.p=0.05"], defaults)
+    assert changed is not None and (changed.pid.roll.p, changed.pid.pitch.p) == (0.02, 0.05)
+    (tmp_path / "partial.yaml").write_text("feedforward: {active: true}\n")
+    from_file = stabilizer_config(tmp_path / "partial.yaml", (), defaults)
+    assert from_file == defaults.replace({"feedforward.active": True})
+    assert stabilizer_config(None, (), defaults) is None, "no flag: open loop"
+
+
+def test_the_options_of_a_command_read_the_robots_defaults(tmp_path: Path) -> None:
+    robot = _robot_with(tmp_path, "  pid: {pitch: {p: 0.07}}\n")
+    args = argparse.Namespace(stabilizer=None, stabilizer_set=["pid.roll.p=0.03"])
+    config = options.stabilizer(args, robot)
+    assert (config.pid.pitch.p, config.pid.roll.p) == (0.07, 0.03)
+
+
+def test_a_bad_robot_stabilizer_section_names_the_robot_and_key(tmp_path: Path) -> None:
+    robot = _robot_with(tmp_path, "  pid: {roll: {q: 1}}\n")
+    with pytest.raises(ParameterError, match=r"robot 'wolfgang' stabilizer defaults: .*pid.roll.q"):
+        StabilizerConfig.for_robot(robot)
+    with pytest.raises(RobotError, match="stabilizer must be a mapping"):
+        _robot_with(tmp_path / "scalar", "  3\n")

@@ -16,6 +16,7 @@ from qwalk.evaluation.search import (
     mode_configs,
     survival_curve,
 )
+from qwalk.robots import load_robot
 
 
 def test_largest_survived_grows_then_bisects_to_the_resolution() -> None:
@@ -39,11 +40,12 @@ def test_largest_survived_stops_at_the_limit_and_is_zero_when_the_start_fails() 
 
 
 def test_mode_configs_and_gain() -> None:
+    robot = load_robot("wolfgang")
     config = StabilizerConfig()
-    assert mode_configs(config, ("off", "on")) == [("off", None), ("on", config)]
-    assert mode_configs(None, ("on",))[0][1] == StabilizerConfig()
+    assert mode_configs(config, ("off", "on"), robot) == [("off", None), ("on", config)]
+    assert mode_configs(None, ("on",), robot)[0][1] == StabilizerConfig.for_robot(robot)
     with pytest.raises(QwalkError, match=r"unknown mode 'half'; valid: \['off', 'on'\]"):
-        mode_configs(None, ("half",))
+        mode_configs(None, ("half",), robot)
     assert gain({"off": 2.0, "on": 3.0}) == 1.5
     assert gain({"off": 0.0, "on": 3.0}) == math.inf
     assert gain({"on": 3.0}) is None

@@ -37,3 +37,14 @@ def test_a_changed_model_figure_or_robot_setting_changes_the_hash(tmp_path: Path
     assert "stall_torque: 10.0" in text
     meta.write_text(text.replace("stall_torque: 10.0", "stall_torque: 11.0", 1))
     assert model_hash(load_robot(stronger)) != builtin
+
+
+def test_the_stabilizer_defaults_leave_the_hash_alone(tmp_path: Path) -> None:
+    # Running studies of the open-loop walk are stamped with the hash: tuning the stabilizer
+    # must not make them look like studies of another robot.
+    tuned = _copy_of_wolfgang(tmp_path)
+    meta = tuned / "robot.yaml"
+    meta.write_text(meta.read_text() + "\nstabilizer:\n  pid: {roll: {p: 0.005}}\n")
+    robot = load_robot(tuned)
+    assert robot.stabilizer == {"pid": {"roll": {"p": 0.005}}}
+    assert model_hash(robot) == model_hash(load_robot("wolfgang"))

@@ -28,6 +28,7 @@ COMMANDS = (
     studies.register_export,
     benchmarks.register_bench,
     benchmarks.register_tune_pid,
+    benchmarks.register_tune_stabilizer,
     studies.register_baseline,
     studies.register_compare_samplers,
     studies.register_guard,

@@ -59,11 +59,15 @@ def add_stabilizer(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def stabilizer(args: argparse.Namespace):  # type: ignore[no-untyped-def]
-    """The stabilizer config of ``--stabilizer`` and ``--stabilizer-set`` (None: open loop)."""
-    from qwalk.control import stabilizer_config
+def stabilizer(args: argparse.Namespace, robot=None):  # type: ignore[no-untyped-def]
+    """The stabilizer config of ``--stabilizer`` and ``--stabilizer-set`` over the defaults of
+    ``robot`` (default: that of ``--robot``; None: open loop)."""
+    from qwalk.control import StabilizerConfig, stabilizer_config
 
-    return stabilizer_config(args.stabilizer, args.stabilizer_set)
+    if args.stabilizer is None and not args.stabilizer_set:
+        return None
+    defaults = StabilizerConfig.for_robot(robot or robot_of(args))
+    return stabilizer_config(args.stabilizer, args.stabilizer_set, defaults)
 
 
 def load_params(args: argparse.Namespace):  # type: ignore[no-untyped-def]

@@ -15,10 +15,12 @@ from qwalk.control.phase_reset import PhaseResetConfig
 from qwalk.control.pid import PIDConfig
 from qwalk.control.stability_stop import StabilityStopConfig
 from qwalk.errors import ParameterError
-from qwalk.yamlio import MappingFormat, to_mapping
+from qwalk.yamlio import MappingFormat, read_mapping, to_mapping
 
 if TYPE_CHECKING:
     from collections.abc import Mapping, Sequence
+
+    from qwalk.robots import Robot
 
 __all__ = ["StabilizerConfig", "stabilizer_config"]
 
@@ -144,15 +146,43 @@ class StabilizerConfig:
         """
         return _FORMAT.replace(self, changes)
 
+    def updated(self, values: Mapping[str, Any]) -> StabilizerConfig:
+        """A copy with the keys of a nested mapping (the YAML format) changed; the rest stays.
+
+        Raises:
+            ParameterError: as :meth:`replace`.
+        """
+        return self.replace(_dotted(values))
+
     @classmethod
-    def from_yaml(cls, path: str | Path) -> StabilizerConfig:
-        """A config from a YAML file (an empty file gives the defaults).
+    def for_robot(cls, robot: Robot) -> StabilizerConfig:
+        """The robot's stabilizer defaults: the ``stabilizer`` section of its ``robot.yaml``
+        over the defaults of this class.
+
+        Raises:
+            ParameterError: a bad key or value in the section (the message names the robot).
+        """
+        try:
+            return cls().updated(robot.stabilizer)
+        except ParameterError as error:
+            raise ParameterError(f"robot {robot.name!r} stabilizer defaults: {error}") from None
+
+    @classmethod
+    def from_yaml(cls, path: str | Path, base: StabilizerConfig | None = None) -> StabilizerConfig:
+        """A config from a YAML file (an empty file gives the defaults): the keys the file has
+        over ``base`` (default: the defaults of this class).
 
         Raises:
             ParameterError: the file is missing or not valid YAML (the message names the file),
                 or a key or value is invalid (see :meth:`from_dict`).
         """
-        return _FORMAT.read(cls, path)
+        if base is None:
+            return _FORMAT.read(cls, path)
+        values = read_mapping(path, _FORMAT.file)
+        try:
+            return base.updated(values)
+        except ParameterError as error:
+            raise ParameterError(f"{path}: {error}") from None
 
     def to_yaml(self, path: str | Path) -> Path:
         """Write the whole config as nested YAML; returns the path."""
@@ -160,12 +190,15 @@ class StabilizerConfig:
 
 
 def stabilizer_config(
-    path: str | Path | None = None, sets: Sequence[str] = ()
+    path: str | Path | None = None,
+    sets: Sequence[str] = (),
+    defaults: StabilizerConfig | None = None,
 ) -> StabilizerConfig | None:
     """The config of the CLI flags ``--stabilizer PATH`` and ``--stabilizer-set KEY=VALUE``.
 
-    None when neither is given (the walk stays open loop); otherwise the file (or the defaults)
-    with each ``KEY=VALUE`` applied, the key dotted (``pid.pitch.p=0.2``) and the value read as
+    None when neither is given (the walk stays open loop); otherwise ``defaults`` (the robot's,
+    :meth:`StabilizerConfig.for_robot`; None: the class defaults) with the keys of the file and
+    then each ``KEY=VALUE`` applied, the key dotted (``pid.pitch.p=0.2``) and the value read as
     YAML (``true``, ``0.2``, ``orientation``).
 
     Raises:
@@ -173,7 +206,9 @@ def stabilizer_config(
     """
     if path is None and not sets:
         return None
-    config = StabilizerConfig() if path is None else StabilizerConfig.from_yaml(path)
+    config = defaults or StabilizerConfig()
+    if path is not None:
+        config = StabilizerConfig.from_yaml(path, base=config)
     changes: dict[str, Any] = {}
     for item in sets:
         key, sep, text = item.partition("=")
@@ -184,3 +219,14 @@ def stabilizer_config(
         except yaml.YAMLError:
             raise ParameterError(f"stabilizer setting {item!r}: the value is not valid") from None
     return config.replace(changes) if changes else config
+
+
+def _dotted(values: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    """A nested mapping as dotted keys (``{"pid": {"roll": {"p": 0.1}}}`` -> ``pid.roll.p``)."""
+    flat: dict[str, Any] = {}
+    for key, value in values.items():
+        if isinstance(value, dict):
+            flat.update(_dotted(value, f"{prefix}{key}."))
+        else:
+            flat[f"{prefix}{key}"] = value
+    return flat

@@ -12,7 +12,8 @@ on K perturbed models, :func:`evaluate_robust`), ``walk`` (one walk with a repor
 :func:`run_walk`), ``video`` (its video: size, camera, overlay), ``check`` (``qwalk
 robot-check``: what a robot is made of, and whether it stands and walks, :func:`check_robot`),
 ``search`` (what the stabilizer benchmarks share), ``push`` (push recovery), ``rough_ground``
-(walking over a bumpy height field), ``tuning`` (the PID gain search).
+(walking over a bumpy height field), ``tuning`` (the PID gain search; the
+stabilizer search's space, figures and constraints).
 """
 
 from __future__ import annotations
@@ -53,7 +54,14 @@ from qwalk.evaluation.rough_ground import (
     rough_ground_benchmark,
     rough_ground_table,
 )
-from qwalk.evaluation.tuning import AXIS_DIRECTIONS, GAIN_GRIDS, tune_pid
+from qwalk.evaluation.tuning import (
+    AXIS_DIRECTIONS,
+    GAIN_GRIDS,
+    STABILIZER_SPACE,
+    StabilizerFigures,
+    score_stabilizer,
+    tune_pid,
+)
 from qwalk.evaluation.walk import WalkReport, run_walk
 
 __all__ = [
@@ -69,6 +77,7 @@ __all__ = [
     "PUSH_DIRECTIONS",
     "PUSH_DURATION",
     "ROBUST_OBJECTIVES",
+    "STABILIZER_SPACE",
     "DirectionStats",
     "EvaluationResult",
     "Plausibility",
@@ -76,6 +85,7 @@ __all__ = [
     "RobotCheck",
     "RobustResult",
     "RunRecord",
+    "StabilizerFigures",
     "WalkReport",
     "check_robot",
     "evaluate",
@@ -91,6 +101,7 @@ __all__ = [
     "rough_ground_table",
     "run_walk",
     "scalarize",
+    "score_stabilizer",
     "standing_picture",
     "tune_pid",
 ]

@@ -151,7 +151,8 @@ def push_benchmark(
     Args:
         robot: the robot (Wolfgang by default).
         params: walk parameters (default: the robot's).
-        stabilizer: the config of mode ``"on"`` (default: ``StabilizerConfig()``).
+        stabilizer: the config of mode ``"on"`` (default: the robot's,
+            ``StabilizerConfig.for_robot``).
         trials: seeded trials per direction and mode (seeds ``seed .. seed + trials - 1``).
         directions: a subset of :data:`PUSH_DIRECTIONS`.
         modes: a subset of ``("off", "on")``.
@@ -173,7 +174,7 @@ def push_benchmark(
     robot, params = search.robot_and_params(robot, params)
     directions = tuple(directions)
     _check_directions(directions)
-    configs = search.mode_configs(stabilizer, modes)
+    configs = search.mode_configs(stabilizer, modes, robot)
     if trials < 1 or resolution <= 0:
         raise QwalkError(f"need trials >= 1 and resolution > 0, got {trials}, {resolution}")
     if curve_step is not None and curve_step <= 0:

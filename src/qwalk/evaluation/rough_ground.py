@@ -147,7 +147,7 @@ def rough_ground_benchmark(
         raise QwalkError(
             f"need trials >= 1, seconds > 0, resolution > 0; got {trials}, {seconds}, {resolution}"
         )
-    configs = search.mode_configs(stabilizer, modes)
+    configs = search.mode_configs(stabilizer, modes, robot)
     start = time.perf_counter()
     envs = [
         QuinticWalkEnv(robot, model=make_heightfield_model(robot, grass_heightfield(seed + k), 0.0))

@@ -108,14 +108,16 @@ def robot_and_params(robot: str | Robot, params: WalkParams | None) -> tuple[Rob
 
 
 def mode_configs(
-    stabilizer: StabilizerConfig | None, modes: Sequence[str]
+    stabilizer: StabilizerConfig | None, modes: Sequence[str], robot: Robot
 ) -> list[tuple[str, StabilizerConfig | None]]:
-    """(mode, config) per mode: None (open loop) for ``"off"``, ``stabilizer`` or the default
-    config for ``"on"``; a QwalkError names the first mode that is not in :data:`MODES`."""
+    """(mode, config) per mode: None (open loop) for ``"off"``, ``stabilizer`` or the robot's
+    default config (:meth:`StabilizerConfig.for_robot`) for ``"on"``; a QwalkError names the
+    first mode that is not in :data:`MODES`."""
     for mode in modes:
         if mode not in MODES:
             raise QwalkError(f"unknown mode {mode!r}; valid: {list(MODES)}")
-    return [(mode, None if mode == "off" else (stabilizer or StabilizerConfig())) for mode in modes]
+    on = stabilizer or StabilizerConfig.for_robot(robot)
+    return [(mode, None if mode == "off" else on) for mode in modes]
 
 
 def gain(row: dict[str, float]) -> float | None:

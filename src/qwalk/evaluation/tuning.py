@@ -1,26 +1,52 @@
-"""A PID gain search of the stabilizer by push survival (``qwalk tune-pid``).
+"""Stabilizer tuning by push survival: the PID grid (``qwalk tune-pid``) and what the whole
+config's search scores (``qwalk tune-stabilizer``).
 
 :func:`tune_pid`: a small grid search of the P and D gains of one mode, pitch then roll, each
-candidate scored by :func:`~qwalk.evaluation.push.push_benchmark`. Every random choice is
-seeded: the same arguments give the same numbers.
+candidate scored by :func:`~qwalk.evaluation.push.push_benchmark`. It stays beside the search:
+it needs no study, answers in minutes, and shows the landscape of two gains.
+
+:data:`STABILIZER_SPACE` and :func:`score_stabilizer`: the search space of the whole config and
+the figures of one config, which the Optuna study of :mod:`qwalk.optimize.stabilizer` samples
+and records (this layer does not import Optuna). Every random choice is seeded: the same
+arguments give the same numbers.
 """
 
 from __future__ import annotations
 
 import functools
 import itertools
+import math
 import time
 from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass
 from typing import Any
+
+import numpy as np
 
 from qwalk.control import StabilizerConfig
 from qwalk.errors import QwalkError
-from qwalk.evaluation.push import push_benchmark
-from qwalk.evaluation.search import as_robot
+from qwalk.evaluation.push import PUSH_COMMAND, WARMUP_SECONDS, push_benchmark
+from qwalk.evaluation.search import WalkTrial, as_robot
 from qwalk.gait import WalkParams
 from qwalk.robots import Robot
 
-__all__ = ["AXIS_DIRECTIONS", "GAIN_GRIDS", "tune_pid"]
+__all__ = [
+    "AXIS_DIRECTIONS",
+    "BENCHMARK_SEEDS",
+    "GAIN_GRIDS",
+    "MAX_ROCKING_RATIO",
+    "MIN_SPEED_RATIO",
+    "STABILIZER_SPACE",
+    "StabilizerFigures",
+    "StabilizerParam",
+    "WalkFigures",
+    "check_tuning",
+    "constraint_values",
+    "score_stabilizer",
+    "space_values",
+    "tune_pid",
+    "walk_figures",
+]
 
 AXIS_DIRECTIONS: dict[str, tuple[str, ...]] = {"pitch": ("front", "back"), "roll": ("side",)}
 """The push directions that score the gains of each PID axis in :func:`tune_pid`."""
@@ -134,3 +160,222 @@ def _axis_rows(
             figures = ", ".join(f"{k} {v:.2f} N·s" for k, v in impulse.items())
             on_progress(f"{mode} {axis} p={p:g} d={d:g}: {figures}")
     return rows
+
+
+BENCHMARK_SEEDS = 20
+"""``qwalk bench --push`` runs seeds 0 .. 19: a search must score on seeds from here on."""
+MIN_SPEED_RATIO = 0.9
+"""Constraint: the stabilized walk's mean forward speed over the open loop's, at least."""
+MAX_ROCKING_RATIO = 1.2
+"""Constraint: the stabilized walk's trunk rocking over the open loop's, at most."""
+WALK_SECONDS = 10.0
+"""Length of the constraint walk [s]; speed and rocking are measured after the push warm-up."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class StabilizerParam:
+    """One dimension of the stabilizer search: a dotted :class:`StabilizerConfig` key and its
+    range (``low``, ``high``; log-uniform if ``log``), or a switch (``switch``: on or off)."""
+
+    key: str
+    low: float = 0.0
+    high: float = 1.0
+    log: bool = False
+    switch: bool = False
+
+    def __post_init__(self) -> None:
+        if not self.switch and not (self.low < self.high and (self.low > 0 or not self.log)):
+            raise QwalkError(f"bad range of {self.key}: [{self.low}, {self.high}], log {self.log}")
+
+
+# The ranges hold Wolfgang's (0.83 m) old and hand-found settings and reach down far enough for
+# the OP3 (0.51 m): gains in m/rad scale with the robot's size. PID gains are log-uniform: their
+# effect is multiplicative and the low decades (nearly off) matter as much as the high ones.
+# Footstep gains and deadbands are uniform from 0, which switches the term off.
+STABILIZER_SPACE: tuple[StabilizerParam, ...] = (
+    StabilizerParam(key="pid.pitch.p", low=0.003, high=0.3, log=True),  # [m/rad]
+    StabilizerParam(key="pid.pitch.d", low=0.001, high=0.05, log=True),  # [m·s/rad]
+    StabilizerParam(key="pid.pitch.limit", low=0.005, high=0.06),  # [m]
+    StabilizerParam(key="pid.roll.p", low=0.003, high=0.3, log=True),
+    StabilizerParam(key="pid.roll.d", low=0.001, high=0.05, log=True),
+    StabilizerParam(key="pid.roll.limit", low=0.005, high=0.06),
+    StabilizerParam(key="phase_reset.pressure.active", switch=True),
+    # [N]: from a twentieth of the OP3's weight (3 kg) to half of Wolfgang's (6.1 kg).
+    StabilizerParam(key="phase_reset.pressure.threshold", low=2.0, high=30.0, log=True),
+    StabilizerParam(key="phase_reset.pressure.min_phase", low=0.5, high=0.98),
+    StabilizerParam(key="footstep.active", switch=True),
+    StabilizerParam(key="footstep.angle_gain_x", high=0.6),  # [m/rad]
+    StabilizerParam(key="footstep.rate_gain_x", high=0.08),  # [m·s/rad]
+    StabilizerParam(key="footstep.deadband_x", high=0.05),  # [m]
+    StabilizerParam(key="footstep.angle_gain_y", high=0.5),
+    StabilizerParam(key="footstep.rate_gain_y", high=0.04),
+    StabilizerParam(key="footstep.deadband_y", high=0.05),
+    StabilizerParam(key="footstep.level_gain_x"),  # [0, 1]
+    StabilizerParam(key="footstep.level_gain_y"),
+    StabilizerParam(key="footstep.level_deadband_backward", high=0.2),  # [rad]
+    StabilizerParam(key="footstep.level_deadband_y", high=0.2),
+    StabilizerParam(key="feedforward.active", switch=True),
+    StabilizerParam(key="feedforward.gain"),  # fraction of the servo lag sent ahead
+)
+"""What ``qwalk tune-stabilizer`` searches; every other key keeps the robot's default (the
+stability stop stays off: it restarts badly, issue 15 item 2)."""
+
+
+def space_values(config: StabilizerConfig) -> dict[str, Any]:
+    """The value of every :data:`STABILIZER_SPACE` key in ``config`` (to enqueue it)."""
+    values = config.to_dict()
+    found = {}
+    for param in STABILIZER_SPACE:
+        node: Any = values
+        for part in param.key.split("."):
+            node = node[part]
+        found[param.key] = node
+    return found
+
+
+@dataclass(frozen=True, kw_only=True)
+class WalkFigures:
+    """The constraint walk of a config: straight at the benchmark's command, no push.
+
+    Attributes:
+        speed: mean forward speed after the warm-up, along the start heading [m/s] (0 after a
+            fall).
+        rocking: trunk rocking, the RMS of the trunk's roll and pitch rate after the warm-up,
+            ``sqrt(mean(ω_roll² + ω_pitch²))`` in the heading frame [rad/s] (after a fall: of
+            the ticks walked after the warm-up). A rate, not an angle: the PID and the footstep
+            adaptation change the trunk's mean roll and pitch on purpose, but a config that makes
+            it rock shows in its rates.
+        fell: whether the walk fell.
+    """
+
+    speed: float
+    rocking: float
+    fell: bool
+
+
+@dataclass(frozen=True, kw_only=True)
+class StabilizerFigures:
+    """The figures of one stabilizer config (or of the open loop).
+
+    Attributes:
+        impulse: direction -> the largest impulse all push trials survive [N·s] (empty when the
+            pushes were skipped: the walk broke a constraint).
+        walk: the constraint walk.
+    """
+
+    impulse: dict[str, float]
+    walk: WalkFigures
+
+    @property
+    def score(self) -> float:
+        """The search's objective: the sum of :attr:`impulse` over the directions [N·s]."""
+        return sum(self.impulse.values())
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready: ``impulse``, ``walk`` and ``score``."""
+        return {"impulse": dict(self.impulse), "walk": asdict(self.walk), "score": self.score}
+
+
+def constraint_values(walk: WalkFigures, open_loop: WalkFigures) -> tuple[float, float]:
+    """The two constraints of ``walk`` against the open loop, feasible where both are <= 0:
+    ``MIN_SPEED_RATIO − speed ratio`` and ``rocking ratio − MAX_ROCKING_RATIO``."""
+    speed_ratio = walk.speed / open_loop.speed if open_loop.speed > 0 else 0.0
+    rocking_ratio = walk.rocking / open_loop.rocking if open_loop.rocking > 0 else math.inf
+    return MIN_SPEED_RATIO - speed_ratio, rocking_ratio - MAX_ROCKING_RATIO
+
+
+def walk_figures(
+    robot: Robot,
+    params: WalkParams,
+    config: StabilizerConfig | None,
+    *,
+    seed: int,
+    command: tuple[float, float, float] = PUSH_COMMAND,
+    seconds: float = WALK_SECONDS,
+) -> WalkFigures:
+    """Walk ``seconds`` at ``command`` with ``config`` (None: open loop) and measure it."""
+    from qwalk.envs.quintic_walk import QuinticWalkEnv
+
+    env = QuinticWalkEnv(robot)
+    trial = WalkTrial(
+        env=env, robot=robot, params=params, stabilizer=config, seed=seed, command=command
+    )
+    controller, obs = trial.start()
+    warmup = round(WARMUP_SECONDS / env.dt)
+    ticks = round(seconds / env.dt)
+    start, heading = env.base_pos, env.base_rpy[2]
+    rates = [(0.0, 0.0)]
+    for tick in range(ticks):
+        obs, down = trial.step(controller, obs)
+        if down:
+            return WalkFigures(speed=0.0, rocking=_rms(rates), fell=True)
+        if tick == warmup:
+            start, heading, rates = env.base_pos, env.base_rpy[2], []
+        if tick >= warmup:
+            rates.append(_heading_rates(env.base_ang_vel, env.base_rpy[2]))
+    dx, dy = (env.base_pos - start)[:2]
+    forward = math.cos(heading) * dx + math.sin(heading) * dy
+    speed = forward / ((ticks - warmup) * env.dt)
+    return WalkFigures(speed=float(speed), rocking=_rms(rates), fell=False)
+
+
+def _rms(rates: list[tuple[float, float]]) -> float:
+    """``sqrt(mean(ω_roll² + ω_pitch²))`` of (roll rate, pitch rate) pairs [rad/s]."""
+    return float(np.sqrt(np.mean(np.sum(np.square(rates), axis=1))))
+
+
+def _heading_rates(world_rate: np.ndarray, yaw: float) -> tuple[float, float]:
+    """(roll rate, pitch rate) [rad/s]: the world angular velocity (3,) about the heading
+    frame's x and y axes."""
+    cos_yaw, sin_yaw = math.cos(yaw), math.sin(yaw)
+    wx, wy = world_rate[:2]
+    return cos_yaw * wx + sin_yaw * wy, -sin_yaw * wx + cos_yaw * wy
+
+
+def check_tuning(seed: int, push_trials: int) -> None:
+    """Raise a QwalkError for a first tuning seed below :data:`BENCHMARK_SEEDS` (the
+    benchmark's own trials) or fewer than one push trial."""
+    if seed < BENCHMARK_SEEDS:
+        raise QwalkError(
+            f"tuning seeds must start at {BENCHMARK_SEEDS} or above, apart from the push "
+            f"benchmark's 0-{BENCHMARK_SEEDS - 1}; got {seed}"
+        )
+    if push_trials < 1:
+        raise QwalkError(f"need push trials >= 1, got {push_trials}")
+
+
+def score_stabilizer(
+    robot: Robot,
+    config: StabilizerConfig | None,
+    *,
+    params: WalkParams | None = None,
+    open_loop: WalkFigures | None = None,
+    push_trials: int = 6,
+    seed: int = 100,
+    resolution: float = 0.1,
+) -> StabilizerFigures:
+    """The figures of ``config`` (None: the open loop): the constraint walk (seed ``seed``),
+    then the pushes (seeds ``seed .. seed + push_trials − 1``, every direction of
+    :data:`~qwalk.evaluation.push.PUSH_DIRECTIONS`), skipped when the walk breaks a constraint
+    against ``open_loop``: the search then ranks the config by its violation alone.
+
+    Raises:
+        QwalkError: ``seed`` below :data:`BENCHMARK_SEEDS` (the benchmark's own trials), or
+            ``push_trials`` below 1.
+    """
+    check_tuning(seed, push_trials)
+    params = robot.default_params if params is None else params
+    walk = walk_figures(robot, params, config, seed=seed)
+    if open_loop is not None and max(constraint_values(walk, open_loop)) > 0:
+        return StabilizerFigures(impulse={}, walk=walk)
+    report = push_benchmark(
+        robot,
+        params=params,
+        stabilizer=config,
+        trials=push_trials,
+        modes=("off",) if config is None else ("on",),
+        seed=seed,
+        resolution=resolution,
+    )
+    impulse = {name: next(iter(row.values())) for name, row in report["impulse"].items()}
+    return StabilizerFigures(impulse=impulse, walk=walk)

@@ -44,6 +44,7 @@ from qwalk.optimize.selection import (
     select_best,
     trial_speeds,
 )
+from qwalk.optimize.stabilizer import TuningSettings, best_feasible, tune_stabilizer
 from qwalk.optimize.storage import open_storage
 from qwalk.optimize.study import (
     MOTPE_STARTUP_TRIALS,
@@ -97,10 +98,12 @@ __all__ = [
     "StudyConfig",
     "StudyStamp",
     "Summary",
+    "TuningSettings",
     "bench_engine",
     "bench_loop",
     "bench_recipe",
     "bench_trial",
+    "best_feasible",
     "candidate_trials",
     "check_stamp",
     "chosen_trial",
@@ -129,6 +132,7 @@ __all__ = [
     "trial_params",
     "trial_scalarized",
     "trial_speeds",
+    "tune_stabilizer",
     "velocity_table",
     "wall_seconds",
     "write_baseline",

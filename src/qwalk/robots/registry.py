@@ -51,6 +51,7 @@ _YAML_OPTIONAL = (
     "servos",
     "control_delay",
     "perturbation",
+    "stabilizer",
 )
 _MODEL_KEYS = ("file", "package", "path", "extra", "distribution", "strip_visual_meshes")
 
@@ -174,6 +175,7 @@ def _load(meta_path: Path, *, mjcf: Path | None, builtin: bool) -> Robot:
             if "perturbation" in meta
             else ModelPerturbation()
         ),
+        stabilizer=_mapping(meta.get("stabilizer") or {}, meta_path, "stabilizer"),
     )
     return finalize_robot(robot)
 

@@ -20,6 +20,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Any
 
 import mujoco
 
@@ -98,6 +99,11 @@ class Robot:
         rated_speeds: Actuated joint -> its servo's no-load speed at the supply voltage [rad/s]
             (``actuator_user[0]`` of the model; joints without a rated speed are left out).
         model_source: How the spec is built (file, stripped meshes, added sites, joint limits).
+        stabilizer: This robot's stabilizer defaults (``stabilizer`` in ``robot.yaml``): a
+            nested mapping of the ``StabilizerConfig`` YAML format over its defaults, read by
+            ``qwalk.control.StabilizerConfig.for_robot`` (this layer lies below the control
+            one). Not part of the model hash: a study of the open-loop walk does not depend on
+            it.
         perturbation: The ranges of this robot's perturbed models (``perturbation`` in
             ``robot.yaml``; issue 14's defaults where absent).
     """
@@ -123,6 +129,7 @@ class Robot:
     rated_speeds: dict[str, float] = field(default_factory=dict)
     model_source: ModelSource
     perturbation: ModelPerturbation = field(default_factory=ModelPerturbation)
+    stabilizer: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if set(self.leg_joints) != set(SIDES) or set(self.sole_sites) != set(SIDES):

@@ -1,4 +1,5 @@
-"""Subcommands that measure: ``bench`` (performance, baselines, push recovery) and ``tune-pid``."""
+"""Subcommands that measure: ``bench`` (performance, baselines, push recovery), ``tune-pid`` and
+``tune-stabilizer``."""
 
 from __future__ import annotations
 
@@ -133,7 +134,7 @@ def _run_tune_pid(args: argparse.Namespace) -> int:
     result = tune_pid(
         robot,
         params=params,
-        base=options.stabilizer(args),
+        base=options.stabilizer(args, robot),
         mode=args.mode,
         p_values=args.p,
         d_values=args.d,
@@ -144,4 +145,84 @@ def _run_tune_pid(args: argparse.Namespace) -> int:
     if args.out:
         StabilizerConfig.from_dict(result["config"]).to_yaml(args.out)
     print(json.dumps(result, indent=2) if args.json else f"tuned gains: {result['config']['pid']}")
+    return 0
+
+
+def register_tune_stabilizer(commands: options.Commands) -> None:
+    tune = commands.add_parser(
+        "tune-stabilizer",
+        help="TPE search of the whole stabilizer config by pushes, the walk as constraints",
+    )
+    options.add_robot(tune)
+    options.add_params(tune)
+    tune.add_argument("--trials", type=int, default=30, help="trials to add to the study")
+    tune.add_argument(
+        "--storage", help="Optuna storage URL (default journal:///studies/<robot>/stabilizer.log)"
+    )
+    tune.add_argument("--study", help="study name (default <robot>-stabilizer)")
+    tune.add_argument("--seed", type=int, default=0, help="seed of the TPE sampler")
+    tune.add_argument(
+        "--push-seed",
+        type=int,
+        default=100,
+        help="first tuning seed (>= 20, apart from the benchmark's 0-19; default 100)",
+    )
+    tune.add_argument("--push-trials", type=int, default=6, help="push trials per direction")
+    tune.add_argument(
+        "--resolution", type=float, default=0.1, help="push bisection resolution [N·s]"
+    )
+    tune.add_argument("--out", help="write the best feasible config (stabilizer YAML) here")
+    options.add_json(tune)
+    tune.set_defaults(run=_run_tune_stabilizer)
+
+
+def _run_tune_stabilizer(args: argparse.Namespace) -> int:
+    from qwalk.control import StabilizerConfig
+    from qwalk.errors import QwalkError
+    from qwalk.optimize.stabilizer import TuningSettings, best_feasible, tune_stabilizer
+
+    if args.out and not Path(args.out).parent.is_dir():  # known before the long search
+        raise QwalkError(f"cannot write {args.out}: its directory does not exist")
+    robot, params = options.load_params(args)
+    settings = TuningSettings(
+        push_trials=args.push_trials,
+        seed=args.push_seed,
+        resolution=args.resolution,
+        sampler_seed=args.seed,
+    )
+    study = tune_stabilizer(
+        robot,
+        params=params,
+        trials=args.trials,
+        storage=args.storage,
+        study_name=args.study,
+        settings=settings,
+        on_progress=_log,
+    )
+    best = best_feasible(study)
+    if best is None:
+        _log(f"no feasible trial in {len(study.trials)}: nothing written")
+        return options.EXIT_RUN_FAILED
+    if args.out:
+        StabilizerConfig.from_dict(best.user_attrs["config"]).to_yaml(args.out)
+        _log(f"wrote {args.out}")
+    summary = {
+        "study": study.study_name,
+        "trials": len(study.trials),
+        "best_trial": best.number,
+        "score": best.value,
+        "figures": best.user_attrs["figures"],
+        "speed_ratio": best.user_attrs["speed_ratio"],
+        "rocking_ratio": best.user_attrs["rocking_ratio"],
+        "reference": study.user_attrs["reference"],
+        "config": best.user_attrs["config"],
+    }
+    if args.json:
+        print(json.dumps(summary, indent=2))
+        return 0
+    print(
+        f"best feasible: trial {best.number} of {len(study.trials)}, {best.value:.2f} N·s "
+        f"({best.user_attrs['figures']['impulse']}), speed {best.user_attrs['speed_ratio']:.0%}, "
+        f"rocking {best.user_attrs['rocking_ratio']:.2f}x of the open loop"
+    )
     return 0

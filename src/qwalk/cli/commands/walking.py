@@ -161,7 +161,7 @@ def _run_walk(args: argparse.Namespace) -> int:
         args.seconds,
         video=video,
         seed=args.seed,
-        stabilizer=options.stabilizer(args),
+        stabilizer=options.stabilizer(args, robot),
         ramp=args.ramp,
     )
     if args.json:
@@ -225,7 +225,11 @@ def _run_evaluate(args: argparse.Namespace) -> int:
         return _run_evaluate_robust(args)
     robot, params = options.load_params(args)
     result = evaluate(
-        robot, params, protocol=args.protocol, seed=args.seed, stabilizer=options.stabilizer(args)
+        robot,
+        params,
+        protocol=args.protocol,
+        seed=args.seed,
+        stabilizer=options.stabilizer(args, robot),
     )
     if args.json:
         print(json.dumps(result.to_dict(), indent=2))
@@ -253,7 +257,7 @@ def _run_evaluate_robust(args: argparse.Namespace) -> int:
         perturbation_seed=args.perturbation_seed or 0,
         protocol=args.protocol,
         seed=args.seed,
-        stabilizer=options.stabilizer(args),
+        stabilizer=options.stabilizer(args, robot),
     )
     if args.json:
         print(json.dumps(result.to_dict(), indent=2))
