@@ -14,7 +14,8 @@ from optuna.storages.journal import JournalFileBackend
 from _cli import one_line_error
 from qwalk.cli.main import main
 from qwalk.control import StabilizerConfig
-from qwalk.evaluation.tuning import STABILIZER_SPACE, space_values
+from qwalk.errors import QwalkError
+from qwalk.evaluation.tuning import STABILIZER_SPACE, WalkFigures, space_values, walk_ratios
 from qwalk.optimize.stabilizer import TuningSettings, best_feasible, feasible, tune_stabilizer
 from qwalk.robots import load_robot
 
@@ -115,3 +116,10 @@ def test_bad_input_is_one_line(
 ) -> None:
     storage = ["--storage", f"journal:///{tmp_path}/s.log"]
     assert message in one_line_error(capsys, ["tune-stabilizer", *storage, *flags])
+
+
+def test_an_open_loop_that_falls_is_no_reference() -> None:
+    walk = WalkFigures(speed=0.2, rocking=0.8, fell=False)
+    assert walk_ratios(walk, WalkFigures(speed=0.1, rocking=0.4, fell=False)) == (2.0, 2.0)
+    with pytest.raises(QwalkError, match=r"the open-loop walk is no reference \(.*, fell\)"):
+        walk_ratios(walk, WalkFigures(speed=0.0, rocking=0.0, fell=True))

@@ -46,6 +46,7 @@ __all__ = [
     "space_values",
     "tune_pid",
     "walk_figures",
+    "walk_ratios",
 ]
 
 AXIS_DIRECTIONS: dict[str, tuple[str, ...]] = {"pitch": ("front", "back"), "roll": ("side",)}
@@ -276,11 +277,25 @@ class StabilizerFigures:
         return {"impulse": dict(self.impulse), "walk": asdict(self.walk), "score": self.score}
 
 
+def walk_ratios(walk: WalkFigures, open_loop: WalkFigures) -> tuple[float, float]:
+    """(speed, rocking) of ``walk`` over those of the open loop's walk.
+
+    Raises:
+        QwalkError: the open loop falls, does not walk forward or does not rock at all: there
+            is nothing to hold a stabilized walk to.
+    """
+    if open_loop.fell or open_loop.speed <= 0 or open_loop.rocking <= 0:
+        raise QwalkError(
+            f"the open-loop walk is no reference (speed {open_loop.speed:.3f} m/s, rocking "
+            f"{open_loop.rocking:.2f} rad/s{', fell' if open_loop.fell else ''})"
+        )
+    return walk.speed / open_loop.speed, walk.rocking / open_loop.rocking
+
+
 def constraint_values(walk: WalkFigures, open_loop: WalkFigures) -> tuple[float, float]:
     """The two constraints of ``walk`` against the open loop, feasible where both are <= 0:
     ``MIN_SPEED_RATIO − speed ratio`` and ``rocking ratio − MAX_ROCKING_RATIO``."""
-    speed_ratio = walk.speed / open_loop.speed if open_loop.speed > 0 else 0.0
-    rocking_ratio = walk.rocking / open_loop.rocking if open_loop.rocking > 0 else math.inf
+    speed_ratio, rocking_ratio = walk_ratios(walk, open_loop)
     return MIN_SPEED_RATIO - speed_ratio, rocking_ratio - MAX_ROCKING_RATIO
 
 

@@ -41,6 +41,7 @@ from qwalk.evaluation.tuning import (
     constraint_values,
     score_stabilizer,
     space_values,
+    walk_ratios,
 )
 from qwalk.gait import WalkParams
 from qwalk.optimize.storage import open_storage
@@ -192,7 +193,9 @@ def _reference(
         seed=settings.seed,
         resolution=settings.resolution,
     )
-    open_loop, defaults = score(None), score(base)
+    open_loop = score(None)
+    walk_ratios(open_loop.walk, open_loop.walk)  # refuses an open loop that is no reference
+    defaults = score(base)
     study.set_user_attr(
         "reference", {**stamp, "open_loop": open_loop.to_dict(), "defaults": defaults.to_dict()}
     )
@@ -224,8 +227,9 @@ def _objective(
     speed, rocking = constraint_values(figures.walk, open_walk)
     trial.set_constraint("speed", speed)
     trial.set_constraint("rocking", rocking)
-    trial.set_user_attr("speed_ratio", figures.walk.speed / open_walk.speed)
-    trial.set_user_attr("rocking_ratio", figures.walk.rocking / open_walk.rocking)
+    speed_ratio, rocking_ratio = walk_ratios(figures.walk, open_walk)
+    trial.set_user_attr("speed_ratio", speed_ratio)
+    trial.set_user_attr("rocking_ratio", rocking_ratio)
     trial.set_user_attr("config", config.to_dict())
     return figures.score
 
