@@ -111,3 +111,32 @@ servos:
 # the paper's Webots simulation (which the Table 2 figures come from) had no bus latency; the
 # robustness tests perturb it.
 control_delay: 0
+
+# Stabilizer defaults (over StabilizerConfig's), from `qwalk tune-stabilizer` study
+# 'wolfgang-stabilizer' (studies/wolfgang/stabilizer.log.gz, TPE seed 0, 90 trials), its best
+# feasible trial 77. Impulse survived in all 6 trials front / back / side [N·s], on the tuning
+# seeds 100-105: 2.32 / 2.32 / 2.32 (open loop 1.59 / 1.78 / 1.88, the class defaults
+# 0.94 / 0.75 / 0.12); on the benchmark's seeds 0-5: 2.16 / 2.25 / 2.16 (open loop
+# 1.59 / 1.78 / 1.88, class defaults 1.19 / 0.69 / 0.12). Its walk at 0.2 m/s reaches 98 % of the
+# open loop's speed (0.183 against 0.187 m/s over a 10 s walk) and rocks 1.19x as much. The
+# search switched the footstep adaptation off and left the roll PID nearly so. Not part of the
+# model hash (studies of the open-loop walk are not affected).
+stabilizer:
+  pid:
+    pitch:
+      p: 0.007665932207808054
+      d: 0.010130697646277671
+      limit: 0.022786248397258586
+    roll:
+      p: 0.0030403610599474477
+      d: 0.0012689773952677549
+      limit: 0.006395642321540469
+  phase_reset:
+    pressure:
+      threshold: 18.916927646710363
+      min_phase: 0.9750870920858302
+  footstep:
+    active: false
+  feedforward:
+    active: true
+    gain: 0.32232910124283914

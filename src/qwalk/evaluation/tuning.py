@@ -80,7 +80,8 @@ def tune_pid(
     trials; then the roll gains likewise from the side, with the best pitch gains in place. The
     seeds start at ``seed``, apart from the benchmark's, so that the benchmark is not tuned on its
     own trials. The other parts of ``base`` (phase reset, stability stop, I gains, output limit)
-    stay as they are. ``p_values`` and ``d_values`` default to :data:`GAIN_GRIDS` of the mode.
+    stay as they are (default: the robot's, :meth:`StabilizerConfig.for_robot`). ``p_values`` and
+    ``d_values`` default to :data:`GAIN_GRIDS` of the mode.
 
     Returns:
         ``{"mode", "grid": {axis: [{"p", "d", "score", "impulse": {direction: N·s}}]},
@@ -93,7 +94,7 @@ def tune_pid(
         raise QwalkError(f"need trials >= 1, got {trials}")
     gains = _grid(mode, p_values, d_values)
     robot = as_robot(robot)
-    config = _start_config(base, mode)
+    config = _start_config(base or StabilizerConfig.for_robot(robot), base is None, mode)
     start = time.perf_counter()
     benchmark = functools.partial(
         push_benchmark,
@@ -131,11 +132,11 @@ def _grid(
     return list(itertools.product(p_values, d_values))
 
 
-def _start_config(base: StabilizerConfig | None, mode: str) -> StabilizerConfig:
-    """``base`` (or the default config) with the PID on in ``mode``; in orientation mode without
-    a ``base``, the output limits :data:`ORIENTATION_OUTPUT_LIMIT`."""
-    config = (base or StabilizerConfig()).replace({"pid.active": True, "pid.mode": mode})
-    if mode == "orientation" and base is None:
+def _start_config(base: StabilizerConfig, defaults: bool, mode: str) -> StabilizerConfig:
+    """``base`` with the PID on in ``mode``; in orientation mode from the robot's ``defaults``,
+    the output limits :data:`ORIENTATION_OUTPUT_LIMIT`."""
+    config = base.replace({"pid.active": True, "pid.mode": mode})
+    if mode == "orientation" and defaults:
         limit = ORIENTATION_OUTPUT_LIMIT
         config = config.replace({"pid.pitch.limit": limit, "pid.roll.limit": limit})
     return config
