@@ -14,7 +14,7 @@ on K perturbed models, :func:`evaluate_robust`), ``walk`` (one walk with a repor
 robot-check``: what a robot is made of, and whether it stands and walks, :func:`check_robot`),
 ``search`` (what the stabilizer benchmarks share), ``push`` (push recovery), ``rough_ground``
 (walking over a bumpy height field), ``omni`` (seeded combined-command sequences), ``tuning`` (the
-PID gain search).
+PID gain search; the stabilizer search's space, figures and constraints).
 """
 
 from __future__ import annotations
@@ -65,7 +65,14 @@ from qwalk.evaluation.rough_ground import (
     rough_ground_benchmark,
     rough_ground_table,
 )
-from qwalk.evaluation.tuning import AXIS_DIRECTIONS, GAIN_GRIDS, tune_pid
+from qwalk.evaluation.tuning import (
+    AXIS_DIRECTIONS,
+    GAIN_GRIDS,
+    STABILIZER_SPACE,
+    StabilizerFigures,
+    score_stabilizer,
+    tune_pid,
+)
 from qwalk.evaluation.walk import WalkReport, run_walk
 
 __all__ = [
@@ -81,6 +88,7 @@ __all__ = [
     "PUSH_DIRECTIONS",
     "PUSH_DURATION",
     "ROBUST_OBJECTIVES",
+    "STABILIZER_SPACE",
     "DirectionStats",
     "EvaluationResult",
     "OmniLimits",
@@ -91,6 +99,7 @@ __all__ = [
     "RobustResult",
     "RunRecord",
     "SpeedCap",
+    "StabilizerFigures",
     "WalkReport",
     "check_robot",
     "command_sequence",
@@ -110,6 +119,7 @@ __all__ = [
     "rough_ground_table",
     "run_walk",
     "scalarize",
+    "score_stabilizer",
     "standing_picture",
     "tune_pid",
     "walk_sequence",

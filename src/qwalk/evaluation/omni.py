@@ -412,7 +412,8 @@ def omni_benchmark(
         limits: its pure-direction limits, which the commands stay inside (None: those of
             ``params`` under the fast protocol, :func:`measured_limits`).
         params: walk parameters (default: the robot's).
-        stabilizer: the config of mode ``"on"`` (default: ``StabilizerConfig()``).
+        stabilizer: the config of mode ``"on"`` (default: the robot's,
+            :meth:`StabilizerConfig.for_robot`).
         seeds: how many sequences per mode; every mode walks the same ones.
         seconds: length of each sequence [s].
         seed: first seed (of the commands and of the reset noise).
@@ -425,7 +426,7 @@ def omni_benchmark(
         raise QwalkError(f"seeds must be at least 1, got {seeds}")
     _check_positive(seconds=seconds, margin=margin)
     robot, params = search.robot_and_params(robot, params)
-    configs = search.mode_configs(stabilizer, tuple(modes))
+    configs = search.mode_configs(stabilizer, tuple(modes), robot)
     if limits is None:
         limits, limits_source = measured_limits(robot, params), "fast protocol evaluation"
     plans = [(k, command_sequence(limits, seconds, k, margin)) for k in range(seed, seed + seeds)]

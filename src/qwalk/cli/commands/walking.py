@@ -161,7 +161,7 @@ def _run_walk(args: argparse.Namespace) -> int:
         args.seconds,
         video=video,
         seed=args.seed,
-        stabilizer=options.stabilizer(args),
+        stabilizer=options.stabilizer(args, robot),
         ramp=args.ramp,
     )
     if args.json:
@@ -231,7 +231,7 @@ def _run_evaluate(args: argparse.Namespace) -> int:
         protocol=args.protocol,
         config=options.protocol_config(args),
         seed=args.seed,
-        stabilizer=options.stabilizer(args),
+        stabilizer=options.stabilizer(args, robot),
     )
     if args.json:
         print(json.dumps(result.to_dict(), indent=2))
@@ -260,7 +260,7 @@ def _run_evaluate_robust(args: argparse.Namespace) -> int:
         protocol=args.protocol,
         config=options.protocol_config(args),
         seed=args.seed,
-        stabilizer=options.stabilizer(args),
+        stabilizer=options.stabilizer(args, robot),
     )
     if args.json:
         print(json.dumps(result.to_dict(), indent=2))
