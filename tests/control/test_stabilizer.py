@@ -224,8 +224,12 @@ def test_footstep_replan_answers_a_push_in_the_step_under_way(wolfgang) -> None:
 
 
 @pytest.mark.slow
-def test_stabilization_survives_larger_sideways_pushes(wolfgang) -> None:
-    result = push_benchmark(wolfgang, trials=6, directions=("side",), resolution=0.2)
+def test_stabilization_survives_larger_sideways_pushes() -> None:
+    # The robot as a user gets it: its current default gait with the stabilizer defaults of its
+    # robot.yaml, which qwalk tune-stabilizer found on that gait (the Opt-2022 gait of the other
+    # tests is not what they were tuned on).
+    robot = load_robot("wolfgang")
+    result = push_benchmark(robot, trials=6, directions=("side",), resolution=0.2)
     side = result["impulse"]["side"]
     assert side["on"] > side["off"] > 0.0
 

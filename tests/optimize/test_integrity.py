@@ -193,12 +193,16 @@ def test_the_guard_fails_on_a_folder_without_baselines_or_a_missing_folder(
     assert err.count("\n") == 1 and "no studies folder" in err
 
 
-def _a_running_trial(url: str, name: str) -> bool:
+def _both_workers_running(url: str, name: str) -> bool:
+    """Both workers have claimed a trial (so the parent has started them all and answers signals)
+    and a trial is under way. Waiting for the first claim alone raced the parent: a signal while
+    it still started the second worker was ignored (SIGINT) or ended it (SIGTERM)."""
     storage = open_storage(url)
     if name not in [s.study_name for s in optuna.get_all_study_summaries(storage)]:
         return False
-    study = optuna.load_study(study_name=name, storage=storage)
-    return any(t.user_attrs.get("worker") for t in study.get_trials(states=(TrialState.RUNNING,)))
+    trials = optuna.load_study(study_name=name, storage=storage).get_trials()
+    claimed = {t.user_attrs.get("worker") for t in trials} - {None}
+    return len(claimed) >= 2 and any(t.state == TrialState.RUNNING for t in trials)
 
 
 @pytest.mark.slow
@@ -214,7 +218,7 @@ def test_ctrl_c_of_a_two_worker_run_is_one_line_and_exit_130(tmp_path: Path) -> 
         command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True
     )
     deadline = time.monotonic() + INTERRUPT_TIMEOUT
-    while not _a_running_trial(url, "wolfgang-random") and time.monotonic() < deadline:
+    while not _both_workers_running(url, "wolfgang-random") and time.monotonic() < deadline:
         time.sleep(0.2)
     assert run.poll() is None, "the run ended before a trial started"
     os.killpg(os.getpgid(run.pid), signal.SIGINT)
@@ -238,7 +242,7 @@ def test_sigterm_of_the_parent_alone_stops_its_workers_too(tmp_path: Path) -> No
         command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True
     )
     deadline = time.monotonic() + INTERRUPT_TIMEOUT
-    while not _a_running_trial(url, "wolfgang-random") and time.monotonic() < deadline:
+    while not _both_workers_running(url, "wolfgang-random") and time.monotonic() < deadline:
         time.sleep(0.2)
     assert run.poll() is None, "the run ended before a trial started"
     run.send_signal(signal.SIGTERM)
