@@ -193,6 +193,10 @@ def test_the_guard_fails_on_a_folder_without_baselines_or_a_missing_folder(
     assert err.count("\n") == 1 and "no studies folder" in err
 
 
+def _default_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _both_workers_running(url: str, name: str) -> bool:
     """Both workers have claimed a trial (so the parent has started them all and answers signals)
     and a trial is under way. Waiting for the first claim alone raced the parent: a signal while
@@ -213,9 +217,15 @@ def test_ctrl_c_of_a_two_worker_run_is_one_line_and_exit_130(tmp_path: Path) -> 
     command = [sys.executable, "-m", "qwalk.cli", "optimize", "--robot", "wolfgang"]
     command += ["--storage", url, "--sampler", "random", "--trials", "6", "--jobs", "2"]
     command += ["--enqueue", str(defaults), "--enqueue", str(defaults)]
-    # Its own session: the signal goes to its process group, as a terminal's Ctrl-C does.
+    # Its own session: the signal goes to its process group, as a terminal's Ctrl-C does. With
+    # SIGINT's default action, as in a terminal: a shell without job control starts background
+    # jobs (this suite run with `&`, say) with SIGINT ignored, which every child inherits.
     run = subprocess.Popen(
-        command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True
+        command,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+        preexec_fn=_default_sigint,
     )
     deadline = time.monotonic() + INTERRUPT_TIMEOUT
     while not _both_workers_running(url, "wolfgang-random") and time.monotonic() < deadline:
