@@ -19,6 +19,12 @@ def wrap_angle(angle: float | np.ndarray) -> float | np.ndarray:
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
+def to_heading(x: float, y: float, yaw: float) -> tuple[float, float]:
+    """The world vector (x, y) in the heading frame of ``yaw`` [rad]: (forward, left)."""
+    cos_yaw, sin_yaw = math.cos(yaw), math.sin(yaw)
+    return cos_yaw * x + sin_yaw * y, -sin_yaw * x + cos_yaw * y
+
+
 def pose_matrix(x: float, y: float, z: float, roll: float, pitch: float, yaw: float) -> np.ndarray:
     """(4, 4) homogeneous transform of a position [m] and RPY angles [rad]."""
     cr, sr = math.cos(roll), math.sin(roll)

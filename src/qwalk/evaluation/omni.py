@@ -46,6 +46,7 @@ from qwalk.envs.quintic_walk import QuinticWalkEnv
 from qwalk.errors import QwalkError
 from qwalk.evaluation.protocol import DIRECTIONS, evaluate
 from qwalk.gait import WalkParams
+from qwalk.geometry import to_heading
 from qwalk.robots import Robot
 
 __all__ = [
@@ -253,10 +254,8 @@ class _Meter:
         pos, yaw = self.env.base_pos[:2], float(self.env.base_rpy[2])
         if measure:
             turn = math.remainder(yaw - self._yaw, 2.0 * math.pi)
-            heading = self._yaw + 0.5 * turn
-            cos_h, sin_h = math.cos(heading), math.sin(heading)
             dx, dy = pos - self._pos
-            self._sum += (cos_h * dx + sin_h * dy, -sin_h * dx + cos_h * dy, turn)
+            self._sum += (*to_heading(dx, dy, self._yaw + 0.5 * turn), turn)
             self._ticks += 1
         self._pos, self._yaw = pos, yaw
 

@@ -28,6 +28,7 @@ from qwalk.errors import QwalkError
 from qwalk.evaluation.push import PUSH_COMMAND, WARMUP_SECONDS, push_benchmark
 from qwalk.evaluation.search import WalkTrial, as_robot
 from qwalk.gait import WalkParams
+from qwalk.geometry import to_heading
 from qwalk.robots import Robot
 
 __all__ = [
@@ -343,9 +344,7 @@ def _rms(rates: list[tuple[float, float]]) -> float:
 def _heading_rates(world_rate: np.ndarray, yaw: float) -> tuple[float, float]:
     """(roll rate, pitch rate) [rad/s]: the world angular velocity (3,) about the heading
     frame's x and y axes."""
-    cos_yaw, sin_yaw = math.cos(yaw), math.sin(yaw)
-    wx, wy = world_rate[:2]
-    return cos_yaw * wx + sin_yaw * wy, -sin_yaw * wx + cos_yaw * wy
+    return to_heading(world_rate[0], world_rate[1], yaw)
 
 
 def check_tuning(seed: int, push_trials: int) -> None:

@@ -10,7 +10,6 @@ the Python ``mujoco.Renderer`` reads the pixels in the same call that renders, s
 from __future__ import annotations
 
 import functools
-import math
 from collections import deque
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,6 +19,7 @@ import numpy as np
 
 from qwalk.envs.quintic_walk import CAMERAS
 from qwalk.errors import QwalkError
+from qwalk.geometry import to_heading
 
 __all__ = [
     "SPEED_WINDOW",
@@ -100,9 +100,8 @@ class SpeedMeter:
             return 0.0, 0.0, 0.0
         (t0, x0, y0, yaw0), (t1, x1, y1, yaw1) = self._samples[0], self._samples[-1]
         span = t1 - t0
-        dx, dy = (x1 - x0) / span, (y1 - y0) / span
-        cos_yaw, sin_yaw = math.cos(yaw1), math.sin(yaw1)
-        return cos_yaw * dx + sin_yaw * dy, -sin_yaw * dx + cos_yaw * dy, (yaw1 - yaw0) / span
+        forward, left = to_heading((x1 - x0) / span, (y1 - y0) / span, yaw1)
+        return forward, left, (yaw1 - yaw0) / span
 
 
 def overlay_lines(

@@ -21,6 +21,7 @@ from qwalk.errors import QwalkError
 from qwalk.evaluation.plausibility import Plausibility, RunRows
 from qwalk.evaluation.video import VIDEO_FPS, SpeedMeter, VideoOptions, draw_overlay, overlay_lines
 from qwalk.gait import WalkParams
+from qwalk.geometry import to_heading
 from qwalk.robots import Robot, load_robot
 from qwalk.robots.sensors import PlausibilitySensors
 
@@ -207,8 +208,7 @@ def _report(
     """The report of a walk from its start info and what :func:`_walk` left."""
     sim_time = walked.ticks * dt
     dx, dy = (walked.info["base_pos"] - start["base_pos"])[:2]
-    cos_yaw, sin_yaw = math.cos(start["base_rpy"][2]), math.sin(start["base_rpy"][2])
-    forward, left = cos_yaw * dx + sin_yaw * dy, -sin_yaw * dx + cos_yaw * dy
+    forward, left = to_heading(dx, dy, start["base_rpy"][2])
     return WalkReport(
         robot=robot.name,
         command=tuple(float(c) for c in cmd),
