@@ -54,7 +54,7 @@ def test_each_setting_changes_the_compiled_model_as_documented() -> None:
     assert model.actuator_forcerange[act] == pytest.approx(0.8 * NOMINAL.actuator_forcerange[act])
     assert model.dof_damping[dof] == pytest.approx(NOMINAL.dof_damping[dof] * 0.8 / 0.9)
     assert model.actuator_user[act, 0] == pytest.approx(0.9 * NOMINAL.actuator_user[act, 0])
-    kp = 1.2 * NOMINAL.actuator_gainprm[act, 0]
+    kp = 1.2 * 0.8 * NOMINAL.actuator_gainprm[act, 0]  # kp_scale times stall_torque_scale
     assert model.actuator_gainprm[act, 0] == pytest.approx(kp)
     assert model.actuator_biasprm[act, :2] == pytest.approx([kp * 0.01, -kp])
     assert np.all(model.actuator_delay == pytest.approx(0.008))

@@ -14,7 +14,8 @@ setting                     drawn                                  compiled mode
 ``payload_share`` [-]       one, times the robot's mass            trunk mass, centre and inertia
 ``friction`` [-]            one                                    the floor's sliding friction
 ``stall_torque_scale``      one per servo (joint)                  ``actuator_forcerange``,
-                                                                   ``dof_damping`` (τs/ω0)
+                                                                   ``dof_damping`` (τs/ω0),
+                                                                   ``actuator_gainprm[0]``
 ``no_load_speed_scale``     one per servo (joint)                  ``dof_damping``,
                                                                    ``actuator_user[0]``
 ``kp_scale``                one per actuator                       ``actuator_gainprm[0]``,
@@ -27,7 +28,11 @@ setting                     drawn                                  compiled mode
 ==========================  =====================================  =================================
 
 Servo figures go through :func:`~qwalk.robots.servos.apply_servos` with a servo type per joint,
-so that a weaker servo's force range, back-EMF damping and rated speed agree as in the build; a
+so that a weaker servo's force range, back-EMF damping and rated speed agree as in the build. A
+servo's position gain is PWM per radian times its stall torque at full PWM, so a stall torque
+scale scales the gain too (a low battery or a hot winding makes the servo softer, not just
+weaker; with the gain kept, 25 % less back-EMF damping let the joints overshoot their rated
+speed on every model of the held-out set). A
 robot without a servo model keeps its actuators' figures. A joint offset is the servo's zero off
 by δ: it holds ``q_target + δ``, which for a position actuator is the bias ``kp δ`` (the force
 range still clips the whole force). The payload sits at the trunk's centre of mass (after its
@@ -392,7 +397,10 @@ class Perturbation:
         if robot.servos is not None:
             apply_servos(spec, self._servos(robot.servos))
         for actuator in spec.actuators:
+            # A servo's gain is PWM per radian times the motor's stall torque at full PWM, so
+            # a weaker motor (low battery, hot winding) is softer by the same factor.
             kp = actuator.gainprm[0] * self.kp_scale.get(actuator.target, 1.0)
+            kp *= self.stall_torque_scale.get(actuator.target, 1.0)
             bias = list(actuator.biasprm)
             if actuator.biastype == mujoco.mjtBias.mjBIAS_AFFINE and bias[1] != 0.0:
                 bias[1] = -kp
