@@ -9,14 +9,17 @@ import pytest
 
 from _studies import stored_trial
 from qwalk.cli.main import main
+from qwalk.evaluation import SpeedCap, evaluate
 from qwalk.gait import WalkParams
 from qwalk.optimize import (
     StudyConfig,
     candidate_trials,
     create_study,
+    open_study,
     select_best,
     trial_scalarized,
 )
+from qwalk.optimize.selection import VALIDATION_MODELS, VALIDATION_SEED
 from qwalk.robots import load_robot
 
 LOPSIDED = (0.0, 0.6, 0.5, 3.0)
@@ -95,3 +98,33 @@ def test_export_writes_the_rules_pick_and_trial_n_on_request(
     assert main([*export, "--out", str(out), "--trial", "5"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "no trial 5" in err
+
+
+@pytest.mark.slow
+def test_a_robust_studys_pick_is_the_most_robust_candidate_not_the_nominal_best(
+    tmp_path: Path,
+) -> None:
+    # Measured on the 8 validation models at the first rungs: more double support is the best
+    # gait on the nominal model (f 0.172) and the worst on the perturbed ones (mean 0.045); a
+    # lower foot rise walks them best (mean 0.114) though the nominal model likes it less.
+    robot = load_robot("wolfgang")
+    fragile = robot.default_params.replace(double_support_ratio=0.3)
+    robust = robot.default_params.replace(foot_rise=0.05)
+    config = StudyConfig(
+        robot="wolfgang",
+        sampler="motpe",
+        storage=f"journal:///{tmp_path}/robust.log",
+        robust=2,
+        robust_objective="mean",
+        max_speed=SpeedCap.parse("0.05 0.025 0.25"),
+    )
+    study = open_study(config, robot)  # stamped robust and capped, as optimize does
+    study.add_trial(stored_trial(robot, (0.05, 0.04, 0.025, 0.25), fragile))
+    study.add_trial(stored_trial(robot, (0.05, 0.05, 0.02, 0.2), robust))
+    assert [trial.number for trial in candidate_trials(study)] == [0, 1]
+    pick = select_best(study, robot)
+    assert pick.trial.number == 1
+    assert pick.robust is not None and len(pick.robust.perturbed) == VALIDATION_MODELS
+    assert pick.robust.perturbation_seed == VALIDATION_SEED
+    nominal = evaluate(robot, fragile, protocol="paper", config=config.protocol_config)
+    assert nominal.scalarized > pick.result.scalarized, "the nominal rule would pick trial 0"

@@ -24,6 +24,7 @@ from optuna.trial import FrozenTrial, TrialState
 
 from qwalk.errors import QwalkError, StudyWarning
 from qwalk.evaluation import PROTOCOL_VERSION, SpeedCap
+from qwalk.evaluation.robust import DEFAULT_QUANTILE
 from qwalk.robots import Robot, model_hash
 
 __all__ = [
@@ -34,11 +35,13 @@ __all__ = [
     "NO_CAP",
     "MixedStudyError",
     "RepeatedFailureError",
+    "RobustScoring",
     "StudyStamp",
     "check_stamp",
     "raise_on_repeated_failure",
     "recording_errors",
     "repeated_failure",
+    "study_robustness",
     "study_speed_cap",
 ]
 
@@ -119,6 +122,30 @@ def study_speed_cap(study: Study) -> SpeedCap | None:
     studies recorded one)."""
     recorded = str(study.user_attrs.get("speed_cap", NO_CAP))
     return None if recorded == NO_CAP else SpeedCap.parse(recorded)
+
+
+@dataclass(frozen=True, kw_only=True)
+class RobustScoring:
+    """How a robust study scored its trials, read back from its stamp's ``robustness``."""
+
+    models: int
+    objective: str
+    quantile: float
+
+
+def study_robustness(study: Study) -> RobustScoring | None:
+    """The robust scoring of a study (None: scored on the nominal model). ``robustness`` reads
+    "K models, OBJECTIVE, ranges HASH", OBJECTIVE being "mean", "worst" or "quantile Q"."""
+    recorded = str(study.user_attrs.get("robustness", NOMINAL))
+    if recorded == NOMINAL:
+        return None
+    count, objective, _ = recorded.split(", ", 2)
+    name, _, quantile = objective.partition(" ")
+    return RobustScoring(
+        models=int(count.split()[0]),
+        objective=name,
+        quantile=float(quantile) if quantile else DEFAULT_QUANTILE,
+    )
 
 
 def _qwalk_version() -> str:

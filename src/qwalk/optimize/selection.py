@@ -7,6 +7,13 @@ with the paper's. So: the :data:`CANDIDATES` best Pareto trials by scalarization
 that walk every way (all of them if none does), re-evaluated under the paper's ladder, and of
 those the best that still walks every way (by the paper's scalarization). A capped study's
 candidates are re-evaluated under its cap.
+
+A robust study's candidates are ranked by robustness, not by the nominal model: each is
+re-evaluated under the paper's ladder on :data:`VALIDATION_MODELS` perturbed models of set
+:data:`VALIDATION_SEED` (apart from the sets its trials drew, 0 to N - 1, and from the transfer
+benchmark's held-out sets, 10^9 and up, so that the pick is not tuned on what judges it), and the
+best by the study's own robust statistic of the scalarized speeds wins, among those that walk
+every way on the nominal model (ties: the models' mean).
 """
 
 from __future__ import annotations
@@ -18,13 +25,16 @@ from optuna.trial import FrozenTrial, TrialState
 
 from qwalk.errors import QwalkError
 from qwalk.evaluation import DIRECTIONS, EvaluationResult, ProtocolConfig, evaluate
+from qwalk.evaluation.robust import RobustResult, evaluate_robust
 from qwalk.gait import WalkParams
-from qwalk.optimize.integrity import study_speed_cap
+from qwalk.optimize.integrity import RobustScoring, study_robustness, study_speed_cap
 from qwalk.optimize.study import N_OBJECTIVES, trial_params, trial_scalarized
 from qwalk.robots import Robot
 
 __all__ = [
     "CANDIDATES",
+    "VALIDATION_MODELS",
+    "VALIDATION_SEED",
     "Selection",
     "candidate_trials",
     "chosen_trial",
@@ -35,15 +45,21 @@ __all__ = [
 CANDIDATES = 10
 """Pareto trials, best scalarized first, that the rule re-evaluates under the paper's protocol:
 the study scored the fast ladder, the pick is the best of these by the paper's."""
+VALIDATION_SEED = 500_000_000
+"""The perturbation set a robust study's candidates are re-scored on (module docstring)."""
+VALIDATION_MODELS = 8
+"""Perturbed models per candidate of a robust study."""
 
 
 @dataclass(frozen=True, kw_only=True)
 class Selection:
-    """The picked trial, its full parameters and its evaluation under the paper's protocol."""
+    """The picked trial, its full parameters and its evaluation under the paper's protocol
+    (``robust``: on the validation models too, for a robust study)."""
 
     trial: FrozenTrial
     params: WalkParams
     result: EvaluationResult
+    robust: RobustResult | None = None
 
 
 def trial_speeds(trial: FrozenTrial) -> dict[str, float]:
@@ -72,8 +88,11 @@ def candidate_trials(study: Study, limit: int = CANDIDATES) -> list[FrozenTrial]
 
 def select_best(study: Study, robot: Robot, limit: int = CANDIDATES) -> Selection:
     """The best of :func:`candidate_trials` under the paper's protocol (see the module)."""
-    scored = []
     config = ProtocolConfig(speed_cap=study_speed_cap(study))
+    scoring = study_robustness(study)
+    if scoring is not None:
+        return _select_robust(study, robot, limit, config, scoring)
+    scored = []
     for trial in candidate_trials(study, limit):
         params = trial_params(trial, robot)
         result = evaluate(robot, params, protocol="paper", config=config)
@@ -84,6 +103,30 @@ def select_best(study: Study, robot: Robot, limit: int = CANDIDATES) -> Selectio
         scored,
         key=lambda pick: (_walks_every_way(pick.result.max_speeds), pick.result.scalarized),
     )
+
+
+def _select_robust(
+    study: Study, robot: Robot, limit: int, config: ProtocolConfig, scoring: RobustScoring
+) -> Selection:
+    ranked = []
+    for trial in candidate_trials(study, limit):
+        params = trial_params(trial, robot)
+        robust = evaluate_robust(
+            robot,
+            params,
+            VALIDATION_MODELS,
+            perturbation_seed=VALIDATION_SEED,
+            protocol="paper",
+            config=config,
+        )
+        rank = (
+            _walks_every_way(robust.nominal.max_speeds),
+            robust.scalarized_objective(scoring.objective, scoring.quantile),
+            robust.scalarized_objective("mean"),
+        )
+        pick = Selection(trial=trial, params=params, result=robust.nominal, robust=robust)
+        ranked.append((rank, trial.number, pick))
+    return max(ranked, key=lambda item: (item[0], -item[1]))[2]
 
 
 def chosen_trial(study: Study, number: int) -> FrozenTrial:
