@@ -5,6 +5,7 @@ May import everything below it (``qwalk.envs`` and down); never Optuna, ``qwalk.
 CLI.
 
 Modules: ``plausibility`` (slip, servo and flight figures of a run from its sensor rows),
+``stance_parts`` (where in a stance the feet slide),
 ``lockstep`` (simulation as generators: one runner's physics, several in lockstep, their shared
 plans), ``protocol_config`` (``ProtocolConfig``, the fast ladder's ``Shortcuts``, the field's
 ``SpeedCap``), ``runner`` (``TrialRunner``, the simulation of protocol runs),
