@@ -12,6 +12,7 @@ import pytest
 from qwalk.errors import ParameterError
 from qwalk.gait import WalkEngine, WalkOutput, WalkParams, WalkState
 from qwalk.gait.engine import ZERO_DT
+from qwalk.gait.halfstep import SETTLE_HALF_STEPS
 
 DT = 0.008
 """Control period of the tests [s] (125 Hz, the Wolfgang rate)."""
@@ -341,7 +342,7 @@ def test_kick_moves_the_requested_foot_kick_length_ahead(left: bool) -> None:
     )
 
 
-def test_pause_holds_the_pose_then_walks_on() -> None:
+def test_pause_settles_holds_the_pose_then_walks_on() -> None:
     params = PARAMS.replace(pause_duration=0.5)
     engine = WalkEngine(params)
     run(engine, 1.5, (0.2, 0.0, 0.0))
@@ -359,8 +360,14 @@ def test_pause_holds_the_pose_then_walks_on() -> None:
     assert states(outputs)[:3] == [WalkState.WALKING, WalkState.PAUSED, WalkState.WALKING]
     assert len(paused) == pytest.approx(0.5 / DT, abs=1)
     first = outputs[paused[0]]
-    assert all(outputs[i] is first for i in paused)  # the pose is held
-    assert first.double_support
+    # The trunk comes to rest within the settle time, smoothly (no step), and then holds.
+    settle = round(SETTLE_HALF_STEPS * HALF / DT) + 1
+    held = [outputs[i] for i in paused[settle:]]
+    assert all(o.trunk_xyzrpy == held[0].trunk_xyzrpy for o in held)
+    assert all(o.double_support for o in held)
+    assert held[0].flying_xyzrpy[2:5] == pytest.approx((0.0, 0.0, 0.0), abs=1e-12)  # flat
+    steps = [np.linalg.norm(trunks[i][:3, 3] - trunks[i - 1][:3, 3]) for i in paused]
+    assert max(steps) < TRUNK_SPEED * DT
     assert np.linalg.norm(trunks[paused[0]][:3, 3] - trunk_before[:3, 3]) < TRUNK_SPEED * DT
     after = outputs[paused[-1] + 1]
     assert np.linalg.norm(trunks[paused[-1] + 1][:3, 3] - trunks[paused[-1]][:3, 3]) < 1e-3

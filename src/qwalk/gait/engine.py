@@ -20,8 +20,10 @@ Differences from the reference implementation (``bitbots_quintic_walk``), all de
 
 - ``request_kick(left=True)`` makes the *left* foot kick (bitbots' ``requestKick(true)`` kicks
   with the right foot).
-- PAUSED holds the pose at the moment the pause began (bitbots replays the start of the previous
-  half step), and walking resumes with a fresh half step from that pose.
+- PAUSED brings the pose of the end of the step to rest (bitbots replays the start of the previous
+  half step): the trunk stops, the other foot is set flat on the support plane
+  (:meth:`~qwalk.gait.halfstep.HalfStep.settle`), and walking resumes with a fresh half step
+  from that pose.
 - The end state of a half step is taken at its end ``H`` when the phase runs past it, and at the
   current trajectory time ``H·((phase mod 0.5)/0.5)`` when :meth:`WalkEngine.end_step` ends it
   early. bitbots saves at the previous tick's time (losing up to one tick of trajectory time per
@@ -178,8 +180,10 @@ class WalkEngine:
             self._requests.kick_right = True
 
     def request_pause(self) -> None:
-        """Pause at the end of the current half step in WALKING, holding the pose for
-        ``pause_duration`` seconds (a new request during the pause restarts the timer)."""
+        """Pause at the end of the current half step in WALKING: stand in double support for
+        ``pause_duration`` seconds, the pose brought to rest
+        (:meth:`~qwalk.gait.halfstep.HalfStep.settle`); a new request during the pause restarts
+        the timer."""
         self._requests.pause_requested = True
 
     def request_single_step(self) -> None:
@@ -313,12 +317,12 @@ class WalkEngine:
             self._transition(WalkState.START_MOVEMENT, self._t)
         elif state is WalkState.PAUSED:
             requests.time_paused += dt
-            if requests.time_paused < self._params.pause_duration:
-                return False
-            if requests.pause_requested:
+            if requests.time_paused >= self._params.pause_duration and requests.pause_requested:
                 requests.pause_requested = False
                 requests.time_paused = 0.0
-                return False
+            if requests.time_paused < self._params.pause_duration:
+                self._t += dt  # the pause settles (HalfStep.settle), then holds
+                return True
             self._transition(WalkState.WALKING, self._t)
         freq = self._params.freq
         last = self._phase
@@ -331,7 +335,7 @@ class WalkEngine:
             self._phase = end if end < 1.0 else 0.0
             self._finish_half_step(0.5 / freq)
             if self._state is WalkState.PAUSED:
-                overshoot = 0.0  # the pause holds the pose from the exact end of the step
+                overshoot = 0.0  # the pause settles from the exact end of the step
             freq = self._params.freq
             phase = self._phase + overshoot * freq
         self._phase = phase
@@ -369,6 +373,8 @@ class WalkEngine:
             self._half = HalfStep.step(plan, self._cmd)
         elif state is WalkState.STOP_MOVEMENT:
             self._half = HalfStep.stop_movement(p, trunk_state, foot_state, self._left_support)
+        elif state is WalkState.PAUSED:
+            self._half = HalfStep.settle(p, trunk_state, foot_state)
         else:
             trunk, foot = tuple(a[0] for a in trunk_state), tuple(a[0] for a in foot_state)
             self._half = HalfStep.hold(trunk, foot)

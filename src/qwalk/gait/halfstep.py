@@ -1,6 +1,6 @@
 """The trajectories of one half step: trunk and flying-foot pose splines in its support frame.
 
-A half step holds (IDLE, PAUSED), returns to standing (STOP_MOVEMENT) or steps (the other
+A half step holds (IDLE), settles (PAUSED), returns to standing (STOP_MOVEMENT) or steps (the other
 states, built from :func:`~qwalk.gait.knots.step_knots`); times run from its start.
 """
 
@@ -18,7 +18,18 @@ from qwalk.gait.params import WalkParams
 from qwalk.gait.splines import PoseSpline, State6
 from qwalk.geometry import pose_matrix
 
-__all__ = ["HalfStep", "plan_poses"]
+__all__ = ["SETTLE_HALF_STEPS", "HalfStep", "plan_poses"]
+
+SETTLE_HALF_STEPS = 0.5
+"""How long a pause takes to settle (:meth:`HalfStep.settle`), in half steps: half of one, about
+0.13 s on Wolfgang, so that the robot stands still well within the shortest pause."""
+TRUNK_COAST = 0.25
+"""How far the trunk coasts as a pause settles, as a fraction of ``v·T`` (its velocity at the end
+of the step times the settle time). On Wolfgang, a pause requested by hand in the steady walk,
+then the restart's first 1.5 s: 0 (the trunk stops dead, the hold of before) rolls the trunk to
+0.13 rad at 1.44 rad/s; 0.5 (a constant deceleration) leaves it so far forward that the restart
+tips it 0.21 rad off its goal pitch (the steady walk: 0.17); 0.25 rolls it 0.11 rad at 1.14
+rad/s, 0.16 rad off its pitch, and walks 0.58 m in the 3 s after the pause (0 walks 0.55)."""
 
 
 @dataclass(frozen=True, kw_only=True, slots=True)
@@ -39,10 +50,34 @@ class HalfStep:
 
     @classmethod
     def hold(cls, trunk: tuple[float, ...], foot: tuple[float, ...]) -> HalfStep:
-        """Constant trajectories at the given poses, both feet down (IDLE, PAUSED)."""
+        """Constant trajectories at the given poses, both feet down (IDLE)."""
         return cls(
             trunk=PoseSpline.from_knots([[(0.0, v)] for v in trunk]),
             foot=PoseSpline.from_knots([[(0.0, v)] for v in foot]),
+            ds_end=math.inf,
+        )
+
+    @classmethod
+    def settle(cls, p: WalkParams, trunk_state: State6, foot_state: State6) -> HalfStep:
+        """Both feet down for a pause (PAUSED): the trunk comes to rest and the other foot is
+        set flat on the support plane, C2-continuously from the states a half step ended with,
+        within :data:`SETTLE_HALF_STEPS` half steps; then the pose holds.
+
+        A phase reset ends a step on early contact, with the landing foot still above the
+        plan's ground (after a push up to 4 cm on Wolfgang): holding that pose would stand on
+        legs of unequal length for the whole pause. Each axis of the trunk comes to rest at
+        ``x + TRUNK_COAST·v·T`` (``T`` the settle time).
+        """
+        settle = SETTLE_HALF_STEPS * 0.5 / p.freq
+        trunk = [[(0.0, *s), (settle, s[0] + TRUNK_COAST * s[1] * settle)] for s in trunk_state]
+        flat = (True, True, False, False, False, True)  # x, y, yaw stay; z, roll, pitch go to 0
+        foot = [
+            [(0.0, *s), (settle, s[0] if keep else 0.0)]
+            for s, keep in zip(foot_state, flat, strict=True)
+        ]
+        return cls(
+            trunk=PoseSpline.from_knots(trunk),
+            foot=PoseSpline.from_knots(foot),
             ds_end=math.inf,
         )
 
