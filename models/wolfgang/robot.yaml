@@ -140,3 +140,8 @@ stabilizer:
   feedforward:
     active: true
     gain: 0.32232910124283914
+  # The stop's pitch-rate limit above what this walk reaches by itself: its first steps from
+  # standing (and from a pause) pitch the trunk at up to 1.37 rad/s, past the class default 1.3,
+  # so the walk stopped itself about a second after every start. Its steady walk: 1.02 rad/s.
+  stability_stop:
+    pitch_rate_limit: 1.7

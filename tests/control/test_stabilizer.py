@@ -150,33 +150,46 @@ def test_phase_reset_shortens_a_step_that_lands_early(wolfgang) -> None:
     assert with_reset[raised] < 0.8 * half
 
 
-def test_stability_stop_pauses_on_a_strong_push_and_walks_on(wolfgang) -> None:
-    # As StabilityStopConfig says to use it: without the feed-forward and the mid-step replan.
-    config = StabilizerConfig().replace(
-        {"stability_stop.active": True, "feedforward.active": False, "footstep.replan": False}
-    )
+RESTART_SECONDS = 3.0
+"""[s] How long the walk is watched after a stability stop lets go."""
+
+
+def test_the_walk_restarts_cleanly_after_a_push_stops_it() -> None:
+    # Wolfgang's own gait and stabilizer defaults (the feed-forward on, as in the push
+    # benchmark), with the stop: a 2 N·s push from behind rocks the trunk back past the pitch
+    # limit, the walk pauses, settles and walks on.
+    wolfgang = load_robot("wolfgang")
+    config = StabilizerConfig.for_robot(wolfgang).replace({"stability_stop.active": True})
     env = QuinticWalkEnv(wolfgang)
     controller = WalkController(wolfgang, control_dt=env.dt, stabilizer=config)
-    obs, info = env.reset(seed=0, options={"command": (0.2, 0.0, 0.0)})
+    command = (0.2, 0.0, 0.0)
+    obs, info = env.reset(seed=1, options={"command": command})
     trunk = env.model.body(wolfgang.trunk_body).id
     push_ticks = round(PUSH_DURATION / env.dt)
-    push_tick = round(2.0 / env.dt)
-    states = []
-    for tick in range(round(6.0 / env.dt)):
+    push_tick = round(2.29 / env.dt)
+    states, actions, positions = [], [], []
+    for tick in range(round(8.0 / env.dt)):
         force = 2.0 / PUSH_DURATION if push_tick <= tick < push_tick + push_ticks else 0.0
-        env.data.xfrc_applied[trunk, 0] = force  # 2 N·s from behind
-        obs, _, fell, _, info = env.step(controller.act(obs))
+        env.data.xfrc_applied[trunk, 0] = force  # from behind (the heading is 0)
+        actions.append(controller.act(obs))
+        obs, _, fell, _, info = env.step(actions[-1])
         assert not fell
         states.append(controller.last_output.state)
-        if tick == push_tick:
-            x_at_push = info["base_pos"][0]
+        positions.append(info["base_pos"][:2].copy())
+        if states[-1] is WalkState.PAUSED:
+            settled = controller.last_output
+    assert WalkState.PAUSED not in states[:push_tick]  # the normal walk does not stop itself
     paused = [k for k, state in enumerate(states) if state is WalkState.PAUSED]
-    assert paused and paused[0] >= push_tick
-    assert controller.stabilizer.pauses > 0
+    assert paused and paused[0] > push_tick
+    assert settled.flying_xyzrpy[2:5] == pytest.approx((0.0, 0.0, 0.0), abs=1e-9)
     resumed = paused[-1] + 1
-    assert all(state is WalkState.WALKING for state in states[resumed:])
-    assert (len(paused)) * env.dt >= config.stability_stop.pause_duration - env.dt
-    assert info["base_pos"][0] - x_at_push > 0.3  # walked on after the pause
+    assert resumed - push_tick < round(3.0 / env.dt)  # the benchmark's survival rule
+    later = resumed + round(RESTART_SECONDS / env.dt)
+    assert all(state is WalkState.WALKING for state in states[resumed:later])
+    walked = positions[later][0] - positions[resumed][0]
+    assert walked > 0.85 * command[0] * RESTART_SECONDS
+    jumps = np.abs(np.diff(np.array(actions), axis=0)).max(axis=1)
+    assert jumps[push_tick:].max() < 1.25 * jumps[round(1.0 / env.dt) : push_tick].max()
 
 
 def _steps_after_a_push(robot, config: StabilizerConfig) -> tuple[list[float], int]:

@@ -316,10 +316,10 @@ class WalkEngine:
                     self._transition(WalkState.IDLE, self._t)
             self._transition(WalkState.START_MOVEMENT, self._t)
         elif state is WalkState.PAUSED:
-            requests.time_paused += dt
-            if requests.time_paused >= self._params.pause_duration and requests.pause_requested:
-                requests.pause_requested = False
-                requests.time_paused = 0.0
+            # A request restarts the timer at once, so the pause ends pause_duration after the
+            # last one (not a whole pause_duration after the first one ran out).
+            requests.time_paused = dt if requests.pause_requested else requests.time_paused + dt
+            requests.pause_requested = False
             if requests.time_paused < self._params.pause_duration:
                 self._t += dt  # the pause settles (HalfStep.settle), then holds
                 return True
