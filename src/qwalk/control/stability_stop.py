@@ -24,28 +24,41 @@ __all__ = ["StabilityStop", "StabilityStopConfig"]
 class StabilityStopConfig:
     """Pause the walk in double support when the trunk tips or turns too fast.
 
-    **Use it without the feed-forward and the mid-step replan.** With both on (the
-    defaults), the walk's restart from a pause after a 2 N·s push from behind tips Wolfgang
-    again within 0.1 s (roll rate 2.6 rad/s, pitch 0.2 rad off its goal), the stop pauses once
-    more, and the walk may not get going again within seconds; with
-    ``feedforward.active: false`` and ``footstep.replan: false`` it restarts cleanly. The
-    cause is not found yet.
+    **Restarts.** Three things made the walk's restart from a pause fail, measured tick by tick
+    on Wolfgang with its own defaults (the feed-forward on): the walk stopped itself, since its
+    first steps from standing pitch the trunk at up to 1.37 rad/s, past the class default
+    ``pitch_rate_limit`` of 1.3 (the robot's ``stabilizer:`` section now sets 1.7); a request
+    during the pause was only looked at once the pause had run out, and then started a whole
+    new one (2 s instead of 1 after a push that rocks the trunk through the pause's first
+    ticks); and the pause froze the end of the step, in which a phase reset on early contact
+    leaves the landing foot up to 4 cm above the plan's ground, so the robot stood on legs of
+    unequal length (the engine's PAUSED now settles, see
+    :meth:`~qwalk.gait.halfstep.HalfStep.settle`). The restart itself, a WALKING half step from
+    the settled pose, walks 94-97 % of the commanded distance in the 3 s after a push's pause
+    (seeds 0-3, 2 N·s from behind); going through START_MOVEMENT and START_STEP instead, as a
+    walk from standing does, walked only 65 %. With the class defaults (footstep adaptation
+    and its replan on) and the feed-forward the walk after a push still fails, but not at the
+    restart: its later steps ask the IK for soles out of reach (errors up to 15 cm), the
+    solution jumps by up to 1.2 rad in a tick, and the feed-forward multiplies a jump of the
+    knee by 4 (``1 + gain·τ/dt``).
 
     Attributes:
-        active: default off, as in every shipped configuration of the reference. On Wolfgang
-            in MuJoCo (with the default PID and phase reset, 5 trials) it raises the survived
-            push from the front from 2.2 to 2.9 N·s but lowers it from the back from 2.2 to
-            2.0 N·s: a robot pushed forward needs to keep stepping, and standing still in
-            double support does not catch it.
+        active: default off, as in every shipped configuration of the reference. On an older
+            model of Wolfgang (with the default PID and phase reset, 5 trials) it raised the
+            survived push from the front from 2.2 to 2.9 N·s but lowered it from the back from
+            2.2 to 2.0 N·s: a robot pushed forward needs to keep stepping, and standing still
+            in double support does not catch it.
         roll_limit: |roll| of the IMU (RPY) [rad]; default 0.4 (reference).
         pitch_limit: |pitch − goal pitch| [rad]; default 0.19 (reference).
         roll_rate_limit: |ω_x| of the gyro [rad/s]; default 5.7 (reference; a normal Wolfgang
             walk reaches 1.2).
-        pitch_rate_limit: |ω_y| of the gyro [rad/s]; default 1.3 (reference; a normal walk
-            reaches 0.5, 0.53 with the default feed-forward).
-        pause_duration: how long the pause lasts [s]; set into the engine's ``WalkParams`` when
-            a pause is requested. Default 1.0: enough for the trunk to settle after a push
-            (about 0.5 s in simulation) without standing for the reference's 3 s.
+        pitch_rate_limit: |ω_y| of the gyro [rad/s]; default 1.3 (reference). Wolfgang's
+            current walk with its own stabilizer defaults reaches 1.37 in its first steps and
+            1.02 after them, so its ``robot.yaml`` sets 1.7.
+        pause_duration: how long the pause lasts after the last request [s]; set into the
+            engine's ``WalkParams`` when a pause is requested. Default 1.0: enough for the
+            trunk to settle after a push (about 0.5 s in simulation) without standing for the
+            reference's 3 s.
     """
 
     active: bool = False

@@ -26,8 +26,9 @@ The open-loop engine (:mod:`qwalk.gait.engine`) knows nothing of the robot's sta
   reaches its footstep.
 - **Stability stop.** Too much roll, pitch or angular velocity requests a pause
   (:meth:`qwalk.gait.engine.WalkEngine.request_pause`): the walk stands in double support at the end
-  of the step for ``pause_duration`` and then walks on. qwalk's PAUSED holds the pose (the
-  reference replays the start of the previous half step, see reference §1).
+  of the step until ``pause_duration`` after the last request and then walks on. qwalk's PAUSED
+  brings the pose to rest with both feet flat (the reference replays the start of the previous
+  half step, see reference §1).
 
 Differences from the reference, all deliberate:
 
