@@ -141,3 +141,26 @@ servos:
 # the paper's Webots simulation (which the Table 2 figures come from) had no bus latency; the
 # robustness tests perturb it.
 control_delay: 0
+
+# Stabilizer defaults (over StabilizerConfig's), from `qwalk tune-stabilizer --robot op3` study
+# 'op3-stabilizer' (studies/op3/stabilizer.log.gz, TPE seed 0, 520 trials), its best feasible
+# trial 300 (of two feasible; a PID-only config with the class gains scaled by hand to the OP3's
+# size, enqueued). Impulse survived in all 6 trials front / back / side [N·s], on the tuning
+# seeds 100-105: 0.56 / 1.31 / 0.75 (open loop 0.44 / 1.19 / 0.75; the class defaults fell
+# walking). Its walk at 0.2 m/s reaches 110 % of the open loop's speed and rocks 1.04x as much.
+# The footstep adaptation and the pressure phase reset are off: each slowed the OP3's walk to
+# 55-76 % of the open loop's in the study. The class defaults (searched on Wolfgang) fell the
+# OP3 in every combined-command sequence of `qwalk bench --omni`. Not part of the model hash.
+stabilizer:
+  pid:
+    pitch:
+      p: 0.06
+      d: 0.006
+    roll:
+      p: 0.012
+      d: 0.006
+  phase_reset:
+    pressure:
+      active: false
+  footstep:
+    active: false
