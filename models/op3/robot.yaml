@@ -164,3 +164,9 @@ stabilizer:
       active: false
   footstep:
     active: false
+  # Closed-loop velocity (VelocityConfig) on the plane only: bench --omni on best.yaml, 8 seeds,
+  # planar error 77 -> 56 % (the vx bias -0.023 -> -0.002 m/s); the turn correction made the
+  # turn error worse (16 -> 30 %), so its bound is 0.
+  velocity:
+    active: true
+    max_yaw: 0.0

@@ -145,3 +145,8 @@ stabilizer:
   # so the walk stopped itself about a second after every start. Its steady walk: 1.02 rad/s.
   stability_stop:
     pitch_rate_limit: 1.7
+  # Closed-loop velocity (VelocityConfig): best.yaml walks 0.119 m/s at a 0.05 m/s command and
+  # -0.010 at zero (30 s steady walks); bench --omni on it, 8 seeds: planar error 42 -> 35 %,
+  # turn 14 -> 7 %.
+  velocity:
+    active: true

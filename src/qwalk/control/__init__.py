@@ -4,7 +4,8 @@ as a policy that maps an observation to joint targets).
 May import ``qwalk.gait``, ``qwalk.kinematics`` and ``qwalk.robots``; never the env or above.
 
 Modules: ``fused`` (fused angles), ``pid`` (the PID controllers), one module per stabilizer part
-with its config (``phase_reset``, ``stability_stop``, ``footstep``, ``feedforward``), ``config``
+with its config (``phase_reset``, ``stability_stop``, ``footstep``, ``feedforward``,
+``velocity``), ``config``
 (``StabilizerConfig``, one section per part), ``stabilizer`` (``Stabilizer``, which composes the
 parts), ``controller`` (``WalkController``) and ``vector`` (``VectorWalkController``, one
 controller per sub-env of a Gymnasium vector env).
@@ -22,6 +23,7 @@ from qwalk.control.pid import PID, PIDConfig, PIDGains
 from qwalk.control.stability_stop import StabilityStop, StabilityStopConfig
 from qwalk.control.stabilizer import Stabilizer
 from qwalk.control.vector import VectorWalkController
+from qwalk.control.velocity import LegOdometry, VelocityConfig, VelocityCorrection
 
 __all__ = [
     "PID",
@@ -31,6 +33,7 @@ __all__ = [
     "FootstepConfig",
     "FusedAngles",
     "ImuResetSource",
+    "LegOdometry",
     "PIDConfig",
     "PIDGains",
     "PhaseReset",
@@ -41,6 +44,8 @@ __all__ = [
     "Stabilizer",
     "StabilizerConfig",
     "VectorWalkController",
+    "VelocityConfig",
+    "VelocityCorrection",
     "WalkController",
     "fused_from_matrix",
     "fused_from_quat",

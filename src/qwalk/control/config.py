@@ -14,6 +14,7 @@ from qwalk.control.footstep import FootstepConfig
 from qwalk.control.phase_reset import PhaseResetConfig
 from qwalk.control.pid import PIDConfig
 from qwalk.control.stability_stop import StabilityStopConfig
+from qwalk.control.velocity import VelocityConfig
 from qwalk.errors import ParameterError
 from qwalk.yamlio import MappingFormat, read_mapping, to_mapping
 
@@ -79,6 +80,12 @@ class StabilizerConfig:
         feedforward:
           active: true
           gain: 0.25
+        velocity:
+          active: false
+          gain: 0.3
+          max_x: 0.1
+          max_y: 0.1
+          max_yaw: 0.5
 
     With these defaults Wolfgang at 0.2 m/s survives 2.95 / 3.38 / 2.39 N·s from the front /
     back / side in :func:`qwalk.evaluation.push.push_benchmark` (seeds 0-19; open loop 1.31 / 2.25 /
@@ -94,6 +101,7 @@ class StabilizerConfig:
     stability_stop: StabilityStopConfig = field(default_factory=StabilityStopConfig)
     footstep: FootstepConfig = field(default_factory=FootstepConfig)
     feedforward: FeedForwardConfig = field(default_factory=FeedForwardConfig)
+    velocity: VelocityConfig = field(default_factory=VelocityConfig)
 
     def __post_init__(self) -> None:
         check_nested(self, "pid", PIDConfig)
@@ -101,6 +109,7 @@ class StabilizerConfig:
         check_nested(self, "stability_stop", StabilityStopConfig)
         check_nested(self, "footstep", FootstepConfig)
         check_nested(self, "feedforward", FeedForwardConfig)
+        check_nested(self, "velocity", VelocityConfig)
 
     @property
     def phase_rest(self) -> bool:
@@ -121,6 +130,7 @@ class StabilizerConfig:
                 "stability_stop": {"active": False},
                 "footstep": {"active": False},
                 "feedforward": {"active": False},
+                "velocity": {"active": False},
             }
         )
 

@@ -91,7 +91,9 @@ class WalkController:
         self.control_dt = control_dt
         self.engine = WalkEngine(robot.default_params if params is None else params)
         self.ik = LegIK(robot, method=ik_method)
-        self.stabilizer = None if stabilizer is None else Stabilizer(stabilizer, robot)
+        self.stabilizer = (
+            None if stabilizer is None else Stabilizer(stabilizer, robot, kinematics=self.ik)
+        )
         self._last_action: np.ndarray | None = None
         actuators = robot.actuator_joints
         legs = robot.leg_joints["left"] + robot.leg_joints["right"]

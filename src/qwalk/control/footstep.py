@@ -14,12 +14,15 @@ from qwalk.control.states import FLYING_STATES
 from qwalk.gait import WalkState
 
 if TYPE_CHECKING:
-    from collections.abc import Mapping
+    from collections.abc import Callable, Mapping
 
     from qwalk.control.fused import FusedAngles
     from qwalk.gait import WalkEngine, WalkOutput, WalkParams
 
 __all__ = ["FootstepAdaptation", "FootstepConfig"]
+
+Command = tuple[float, float, float]
+"""(vx [m/s], vy [m/s], wz [rad/s])."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -224,6 +227,7 @@ class FootstepAdaptation:
         goal: FusedAngles,
         measured: FusedAngles,
         observation: Mapping[str, np.ndarray],
+        correct: Callable[[Command], Command],
     ) -> None:
         """Set :attr:`step_offset` and the levelling from the trunk's tip (``measured`` against
         ``goal``, and the gyro) and replan the step under way when the offset has moved.
@@ -235,9 +239,11 @@ class FootstepAdaptation:
             goal: fused angles of the engine's trunk goal in the support frame.
             measured: fused angles of the IMU.
             observation: the ``QuinticWalk-v0`` observation (``gyro``, ``command``).
+            correct: what a replan does to the observation's command before it adds the
+                offset (the stabilizer's velocity correction).
         """
         self._footstep(output.state, goal, measured, observation)
-        self._replan(engine, output, observation)
+        self._replan(engine, output, observation, correct)
 
     def adapt_command(
         self, cmd: tuple[float, float, float], params: WalkParams
@@ -305,7 +311,11 @@ class FootstepAdaptation:
         )
 
     def _replan(
-        self, engine: WalkEngine, output: WalkOutput, observation: Mapping[str, np.ndarray]
+        self,
+        engine: WalkEngine,
+        output: WalkOutput,
+        observation: Mapping[str, np.ndarray],
+        correct: Callable[[Command], Command],
     ) -> None:
         """Move the current footstep (:meth:`~qwalk.gait.engine.WalkEngine.replan_step`) when the
         offset has changed by more than the threshold since the step was planned."""
@@ -321,6 +331,6 @@ class FootstepAdaptation:
         if max(abs(x - planned_x), abs(y - planned_y)) <= cfg.replan_threshold:
             return
         vx, vy, wz = (float(c) for c in observation["command"])
-        if engine.replan_step(self.adapt_command((vx, vy, wz), engine.params)):
+        if engine.replan_step(self.adapt_command(correct((vx, vy, wz)), engine.params)):
             self._planned_offset = self.step_offset
             self.replans += 1

@@ -24,6 +24,10 @@ The open-loop engine (:mod:`qwalk.gait.engine`) knows nothing of the robot's sta
 - **Servo feed-forward.** The sagittal leg joints' targets are sent ahead by the position
   servos' own lag (:class:`FeedForwardConfig`), so that a swing leg stepping out after a push
   reaches its footstep.
+- **Velocity correction.** The velocity walked over the last whole step, from leg odometry
+  (the measured joint angles and the IMU at each support change), is integrated against the
+  command into a correction added to every command (:class:`VelocityConfig`), so that a gait's
+  drift and speed scale are walked out. The reference has no such part.
 - **Stability stop.** Too much roll, pitch or angular velocity requests a pause
   (:meth:`qwalk.gait.engine.WalkEngine.request_pause`): the walk stands in double support at the end
   of the step until ``pause_duration`` after the last request and then walks on. qwalk's PAUSED
@@ -61,8 +65,10 @@ from qwalk.control.phase_reset import PhaseReset
 from qwalk.control.pid import PID
 from qwalk.control.stability_stop import StabilityStop
 from qwalk.control.states import HOLD_STATES
+from qwalk.control.velocity import VelocityCorrection
 from qwalk.errors import ParameterError
 from qwalk.geometry import matrix_from_quat
+from qwalk.kinematics import LegIK
 
 if TYPE_CHECKING:
     from collections.abc import Mapping
@@ -84,13 +90,16 @@ class Stabilizer:
     It holds the two fused-angle PIDs and composes the parts, each with its section of the
     config: :attr:`phase_reset` (:class:`~qwalk.control.phase_reset.PhaseReset`),
     :attr:`stability_stop` (:class:`~qwalk.control.stability_stop.StabilityStop`),
-    :attr:`footstep` (:class:`~qwalk.control.footstep.FootstepAdaptation`) and
+    :attr:`footstep` (:class:`~qwalk.control.footstep.FootstepAdaptation`),
+    :attr:`velocity` (:class:`~qwalk.control.velocity.VelocityCorrection`) and
     :attr:`feedforward` (:class:`~qwalk.control.feedforward.FeedForward`).
 
     Args:
         config: what to do (:class:`StabilizerConfig`).
         robot: the robot; its leg joints, actuator order and actuator gains (for the effort
             source) are read once.
+        kinematics: the leg IK whose forward kinematics the velocity correction's odometry
+            uses (the controller passes its own; None: one is made when the correction is on).
 
     Attributes:
         last_error: (pitch, roll) fused-angle error ``goal − measured`` of the last tick [rad].
@@ -103,7 +112,9 @@ class Stabilizer:
         pauses: number of ticks since :meth:`reset` on which a pause was requested.
     """
 
-    def __init__(self, config: StabilizerConfig, robot: Robot) -> None:
+    def __init__(
+        self, config: StabilizerConfig, robot: Robot, kinematics: LegIK | None = None
+    ) -> None:
         if not isinstance(config, StabilizerConfig):
             raise ParameterError(f"config must be a StabilizerConfig, got {type(config).__name__}")
         self.config = config
@@ -118,6 +129,9 @@ class Stabilizer:
         self.phase_reset = PhaseReset(config.phase_reset, robot, model)
         self.stability_stop = StabilityStop(config.stability_stop)
         self.footstep = FootstepAdaptation(config.footstep)
+        if config.velocity.active and kinematics is None:
+            kinematics = LegIK(robot)
+        self.velocity = VelocityCorrection(config.velocity, robot, kinematics)
         self.feedforward = FeedForward(config.feedforward, robot, model)
         self.reset()
 
@@ -128,6 +142,7 @@ class Stabilizer:
         self.phase_reset.reset()
         self.stability_stop.reset()
         self.footstep.reset()
+        self.velocity.reset()
         self.feedforward.reset()
         self._last_state: WalkState | None = None
         self._last_time = 0.0
@@ -193,11 +208,12 @@ class Stabilizer:
         self._last_state = state
         self._last_time = output.half_step_time
         self.phase_reset.update(engine, output, observation, dt, action)
+        self.velocity.update(output, observation, dt)
         measured = fused_from_quat(observation["imu_quat"])
         self.stability_stop.update(engine, output, observation)
         support_to_trunk = output.support_to_trunk
         goal = fused_from_matrix(support_to_trunk[:3, :3])
-        self.footstep.update(engine, output, goal, measured, observation)
+        self.footstep.update(engine, output, goal, measured, observation, self.velocity.correct)
         if not self.config.pid.active or state in HOLD_STATES:
             self.last_error = self.last_correction = (0.0, 0.0)
             return support_to_trunk
@@ -226,9 +242,10 @@ class Stabilizer:
     def adapt_command(
         self, cmd: tuple[float, float, float], params: WalkParams
     ) -> tuple[float, float, float]:
-        """``cmd`` with the footstep offset of the last :meth:`update` added (see
+        """``cmd`` with the velocity correction and the footstep offset of the last
+        :meth:`update` added (see :meth:`qwalk.control.velocity.VelocityCorrection.correct` and
         :meth:`qwalk.control.footstep.FootstepAdaptation.adapt_command`)."""
-        return self.footstep.adapt_command(cmd, params)
+        return self.footstep.adapt_command(self.velocity.correct(cmd), params)
 
     def flying_target(self, output: WalkOutput) -> np.ndarray:
         """(4, 4) pose of the flying sole in the support frame, its orientation turned back by
