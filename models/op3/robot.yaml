@@ -164,9 +164,9 @@ stabilizer:
       active: false
   footstep:
     active: false
-  # Closed-loop velocity (VelocityConfig) on the plane only: bench --omni on best.yaml, 8 seeds,
-  # planar error 77 -> 56 % (the vx bias -0.023 -> -0.002 m/s); the turn correction made the
-  # turn error worse (16 -> 30 %), so its bound is 0.
+  # Closed-loop velocity (VelocityConfig) on the plane only: bench --omni on best.yaml, 20
+  # seeds x 30 s, planar error 72 -> 54 % (RMS vx 0.023 -> 0.012 m/s), turn 16 -> 17 %; with the
+  # turn corrected as well the turn error rose to 30 % (8 seeds), so its bound is 0.
   velocity:
     active: true
     max_yaw: 0.0

@@ -146,7 +146,7 @@ stabilizer:
   stability_stop:
     pitch_rate_limit: 1.7
   # Closed-loop velocity (VelocityConfig): best.yaml walks 0.119 m/s at a 0.05 m/s command and
-  # -0.010 at zero (30 s steady walks); bench --omni on it, 8 seeds: planar error 42 -> 35 %,
-  # turn 14 -> 7 %.
+  # 0.166 at 0.1 without it (30 s steady walks); bench --omni on it, 20 seeds x 30 s: planar
+  # error 39 -> 30 %, turn 14 -> 8 %, no fall 95 % either way.
   velocity:
     active: true
