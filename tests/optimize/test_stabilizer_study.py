@@ -76,7 +76,10 @@ def test_the_cli_writes_the_best_feasible_config(
     assert "best feasible: trial 1 of 2" in capsys.readouterr().out
     best = best_feasible(_study(log, "s"))
     assert best is not None and best.number == 1 and best.value > 0
-    assert StabilizerConfig.from_yaml(out) == NEARLY_OPEN_LOOP
+    # The trial's keys over the robot's own defaults (those outside the space stay).
+    robot_defaults = StabilizerConfig.for_robot(load_robot("wolfgang"))
+    expected = robot_defaults.replace(space_values(NEARLY_OPEN_LOOP))
+    assert StabilizerConfig.from_yaml(out) == expected
 
 
 def test_an_infeasible_trial_is_not_picked_whatever_its_score() -> None:
