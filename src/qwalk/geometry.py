@@ -1,7 +1,8 @@
 """Frames and rotations shared by every layer, in numpy (no MuJoCo).
 
 Conventions: quaternions are (w, x, y, z) as in MuJoCo, rotation matrices map body to world,
-RPY angles compose as R = Rz(yaw)·Ry(pitch)·Rx(roll), transforms are (4, 4) homogeneous matrices.
+RPY angles compose as R = Rz(yaw)·Ry(pitch)·Rx(roll), transforms are (4, 4) homogeneous matrices
+or, in the closed loop's per-tick code, a `Frame`: the top three rows of one, in Python floats.
 """
 
 from __future__ import annotations
@@ -12,6 +13,15 @@ import numpy as np
 
 SIDES: tuple[str, str] = ("left", "right")
 """The two legs, in the order every per-leg table and joint vector uses."""
+
+Row = tuple[float, float, float, float]
+Frame = tuple[Row, Row, Row]
+"""A rigid transform as the top three rows of its (4, 4) matrix, ``(R | p)``, in Python floats.
+
+The closed loop's poses of one tick: on 3-vectors and 3 x 3 rotations scalar arithmetic is
+several times cheaper than numpy's per-call overhead. Its results equal the (4, 4) products'
+to round-off (numpy's matrix products may sum in another order).
+"""
 
 
 def wrap_angle(angle: float | np.ndarray) -> float | np.ndarray:
@@ -25,18 +35,61 @@ def to_heading(x: float, y: float, yaw: float) -> tuple[float, float]:
     return cos_yaw * x + sin_yaw * y, -sin_yaw * x + cos_yaw * y
 
 
-def pose_matrix(x: float, y: float, z: float, roll: float, pitch: float, yaw: float) -> np.ndarray:
-    """(4, 4) homogeneous transform of a position [m] and RPY angles [rad]."""
+def pose_frame(x: float, y: float, z: float, roll: float, pitch: float, yaw: float) -> Frame:
+    """The `Frame` of a position [m] and RPY angles [rad]."""
     cr, sr = math.cos(roll), math.sin(roll)
     cp, sp = math.cos(pitch), math.sin(pitch)
     cy, sy = math.cos(yaw), math.sin(yaw)
-    return np.array(
+    return (
+        (cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr, x),
+        (sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr, y),
+        (-sp, cp * sr, cp * cr, z),
+    )
+
+
+def pose_matrix(x: float, y: float, z: float, roll: float, pitch: float, yaw: float) -> np.ndarray:
+    """(4, 4) homogeneous transform of a position [m] and RPY angles [rad]."""
+    return frame_matrix(pose_frame(x, y, z, roll, pitch, yaw))
+
+
+def frame_matrix(frame: Frame) -> np.ndarray:
+    """The (4, 4) homogeneous matrix of a `Frame`."""
+    return np.array((*frame, (0.0, 0.0, 0.0, 1.0)))
+
+
+def frame_inverse(frame: Frame) -> Frame:
+    """The inverse of a rigid `Frame`: ``(Rᵀ | −Rᵀp)``."""
+    (r00, r01, r02, x), (r10, r11, r12, y), (r20, r21, r22, z) = frame
+    return (
+        (r00, r10, r20, -(r00 * x + r10 * y + r20 * z)),
+        (r01, r11, r21, -(r01 * x + r11 * y + r21 * z)),
+        (r02, r12, r22, -(r02 * x + r12 * y + r22 * z)),
+    )
+
+
+def frame_product(a: Frame, b: Frame) -> Frame:
+    """The `Frame` of the product ``a · b`` of two transforms."""
+    (a00, a01, a02, ax), (a10, a11, a12, ay), (a20, a21, a22, az) = a
+    (b00, b01, b02, bx), (b10, b11, b12, by), (b20, b21, b22, bz) = b
+    return (
         (
-            (cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr, x),
-            (sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr, y),
-            (-sp, cp * sr, cp * cr, z),
-            (0.0, 0.0, 0.0, 1.0),
-        )
+            a00 * b00 + a01 * b10 + a02 * b20,
+            a00 * b01 + a01 * b11 + a02 * b21,
+            a00 * b02 + a01 * b12 + a02 * b22,
+            a00 * bx + a01 * by + a02 * bz + ax,
+        ),
+        (
+            a10 * b00 + a11 * b10 + a12 * b20,
+            a10 * b01 + a11 * b11 + a12 * b21,
+            a10 * b02 + a11 * b12 + a12 * b22,
+            a10 * bx + a11 * by + a12 * bz + ay,
+        ),
+        (
+            a20 * b00 + a21 * b10 + a22 * b20,
+            a20 * b01 + a21 * b11 + a22 * b21,
+            a20 * b02 + a21 * b12 + a22 * b22,
+            a20 * bx + a21 * by + a22 * bz + az,
+        ),
     )
 
 
@@ -83,44 +136,53 @@ def rotation_z_to(direction: np.ndarray) -> np.ndarray:
 
 def quat_from_matrix(r: np.ndarray) -> np.ndarray:
     """(4,) unit quaternion (w, x, y, z) of a (3, 3) rotation matrix (Shepperd's method)."""
-    return np.array(quat_tuple_from_matrix(r))
-
-
-def quat_tuple_from_matrix(r: np.ndarray) -> tuple[float, float, float, float]:
-    """:func:`quat_from_matrix` as a tuple of floats, for the closed loop's scalar code.
-
-    Read as Python floats (numpy's element access is the slow part at this size); the norm is
-    numpy's ``sqrt(q·q)``, as ``np.linalg.norm`` forms it, so the result is the same to the bit.
-    """
     (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = r[:3, :3].tolist()
+    quat = np.array(quat_of_rotation(r00, r01, r02, r10, r11, r12, r20, r21, r22))
+    return quat / math.sqrt(quat.dot(quat))
+
+
+def quat_of_rotation(
+    r00: float,
+    r01: float,
+    r02: float,
+    r10: float,
+    r11: float,
+    r12: float,
+    r20: float,
+    r21: float,
+    r22: float,
+) -> tuple[float, float, float, float]:
+    """(w, x, y, z) of a rotation's nine entries (row-major) by Shepperd's method, of unit norm
+    up to round-off (not normalised: its callers normalise)."""
     trace = r00 + r11 + r22
     if trace > 0.0:
         s = 2.0 * math.sqrt(1.0 + trace)
-        q = (0.25 * s, (r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s)
-    elif r00 > r11 and r00 > r22:
+        return 0.25 * s, (r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s
+    if r00 > r11 and r00 > r22:
         s = 2.0 * math.sqrt(1.0 + r00 - r11 - r22)
-        q = ((r21 - r12) / s, 0.25 * s, (r01 + r10) / s, (r02 + r20) / s)
-    elif r11 > r22:
+        return (r21 - r12) / s, 0.25 * s, (r01 + r10) / s, (r02 + r20) / s
+    if r11 > r22:
         s = 2.0 * math.sqrt(1.0 + r11 - r00 - r22)
-        q = ((r02 - r20) / s, (r01 + r10) / s, 0.25 * s, (r12 + r21) / s)
-    else:
-        s = 2.0 * math.sqrt(1.0 + r22 - r00 - r11)
-        q = ((r10 - r01) / s, (r02 + r20) / s, (r12 + r21) / s, 0.25 * s)
-    quat = np.array(q)
-    norm = math.sqrt(quat.dot(quat))
-    w, x, y, z = q
-    return w / norm, x / norm, y / norm, z / norm
+        return (r02 - r20) / s, (r01 + r10) / s, 0.25 * s, (r12 + r21) / s
+    s = 2.0 * math.sqrt(1.0 + r22 - r00 - r11)
+    return (r10 - r01) / s, (r02 + r20) / s, (r12 + r21) / s, 0.25 * s
 
 
 def matrix_from_quat(quat: np.ndarray) -> np.ndarray:
     """(3, 3) rotation matrix of a unit quaternion (w, x, y, z)."""
-    w, x, y, z = quat
-    return np.array(
-        (
-            (1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)),
-            (2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)),
-            (2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)),
-        )
+    return np.array(rotation_of_quat(*quat))
+
+
+Rotation = tuple[tuple[float, float, float], tuple[float, float, float], tuple[float, float, float]]
+"""A (3, 3) rotation matrix as its rows, in Python floats (see `Frame`)."""
+
+
+def rotation_of_quat(w: float, x: float, y: float, z: float) -> Rotation:
+    """The rows of the rotation matrix of a unit quaternion (:func:`matrix_from_quat`)."""
+    return (
+        (1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)),
+        (2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)),
+        (2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)),
     )
 
 

@@ -32,6 +32,7 @@ from qwalk.evaluation import (
     tune_pid,
 )
 from qwalk.gait import WalkEngine, WalkState
+from qwalk.geometry import frame_matrix
 from qwalk.robots import load_robot
 from qwalk.terrain import GRASS, add_to_spec
 
@@ -82,7 +83,8 @@ def test_a_stabilizer_switched_off_changes_nothing(wolfgang) -> None:
             run.append(action)
             obs, *_ = env.step(action)
         actions.append(np.array(run))
-    np.testing.assert_array_equal(actions[0], actions[1])
+    # Equal to round-off: the stabilized tick forms its poses in floats, the open loop in numpy.
+    np.testing.assert_allclose(actions[0], actions[1], rtol=0.0, atol=1e-12)
 
 
 def _patch_model(robot) -> mujoco.MjModel:
@@ -302,7 +304,8 @@ def test_the_flying_foot_is_levelled_against_forward_tips_at_once(tip, levelled)
     }
     stabilizer = Stabilizer(StabilizerConfig().replace({"footstep.replan": False}), robot)
     stabilizer.update(engine, out, obs, DT)
-    turned = stabilizer.flying_target(out)[:3, :3] @ out.support_to_flying[:3, :3].T
+    target = frame_matrix(stabilizer.flying_target(out))
+    turned = target[:3, :3] @ out.support_to_flying[:3, :3].T
     # A turn about the support frame's y axis by -levelled (toe up for a forward tip).
     assert math.atan2(-turned[2, 0], turned[0, 0]) == pytest.approx(-levelled, abs=1e-9)
 

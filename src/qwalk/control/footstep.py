@@ -7,14 +7,15 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-import numpy as np
-
 from qwalk.control.checks import check_flag, check_number
 from qwalk.control.states import FLYING_STATES
 from qwalk.gait import WalkState
+from qwalk.geometry import Frame, pose_frame
 
 if TYPE_CHECKING:
     from collections.abc import Mapping
+
+    import numpy as np
 
     from qwalk.control.fused import FusedAngles
     from qwalk.gait import WalkEngine, WalkOutput, WalkParams
@@ -262,21 +263,35 @@ class FootstepAdaptation:
             wz,
         )
 
-    def flying_target(self, output: WalkOutput) -> np.ndarray:
-        """(4, 4) pose of the flying sole in the support frame, its orientation turned back by
-        the support foot's tip so that it lands level (see :class:`FootstepConfig`)."""
+    def flying_target(self, output: WalkOutput) -> Frame:
+        """The pose of the flying sole in the support frame (a `~qwalk.geometry.Frame`), its
+        orientation turned back by the support foot's tip so that it lands level (see
+        :class:`FootstepConfig`)."""
+        frame = pose_frame(*output.flying_xyzrpy)
         level_x, level_y = self._level
         if output.double_support or (level_x == 0.0 and level_y == 0.0):
-            return output.support_to_flying
+            return frame
         cx, sx = math.cos(level_x), math.sin(level_x)
         cy, sy = math.cos(level_y), math.sin(level_y)
-        # Tip of the support frame in the world: Ry(tip_x)·Rx(−tip_y); the foot gets its inverse.
-        tip = np.array(((cx, 0.0, sx), (0.0, 1.0, 0.0), (-sx, 0.0, cx))) @ np.array(
-            ((1.0, 0.0, 0.0), (0.0, cy, sy), (0.0, -sy, cy))
+        # Tip of the support frame in the world, Ry(tip_x)·Rx(−tip_y) =
+        #   ((cx, −sx·sy, sx·cy), (0, cy, sy), (−sx, −cx·sy, cx·cy)); the foot gets its inverse.
+        t01, t02, t21, t22 = -sx * sy, sx * cy, -cx * sy, cx * cy
+        (r00, r01, r02, x), (r10, r11, r12, y), (r20, r21, r22, z) = frame
+        return (
+            (cx * r00 - sx * r20, cx * r01 - sx * r21, cx * r02 - sx * r22, x),
+            (
+                t01 * r00 + cy * r10 + t21 * r20,
+                t01 * r01 + cy * r11 + t21 * r21,
+                t01 * r02 + cy * r12 + t21 * r22,
+                y,
+            ),
+            (
+                t02 * r00 + sy * r10 + t22 * r20,
+                t02 * r01 + sy * r11 + t22 * r21,
+                t02 * r02 + sy * r12 + t22 * r22,
+                z,
+            ),
         )
-        target = output.support_to_flying.copy()
-        target[:3, :3] = tip.T @ target[:3, :3]
-        return target
 
     def _footstep(
         self,

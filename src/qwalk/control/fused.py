@@ -9,9 +9,16 @@ from typing import NamedTuple
 import numpy as np
 
 from qwalk.errors import ParameterError
-from qwalk.geometry import quat_tuple_from_matrix
+from qwalk.geometry import Frame, quat_of_rotation
 
-__all__ = ["FusedAngles", "asin_clamped", "fused_from_matrix", "fused_from_quat", "quat_from_fused"]
+__all__ = [
+    "FusedAngles",
+    "asin_clamped",
+    "fused_from_frame",
+    "fused_from_matrix",
+    "fused_from_quat",
+    "quat_from_fused",
+]
 
 
 class FusedAngles(NamedTuple):
@@ -62,7 +69,14 @@ def _fused(w: float, x: float, y: float, z: float) -> FusedAngles:
 def fused_from_matrix(rotation: np.ndarray) -> FusedAngles:
     """Fused angles of a (3, 3) rotation matrix (body to world): ``θ = asin(−R₂₀)``,
     ``φ = asin(R₂₁)``, yaw and hemisphere via the quaternion."""
-    return _fused(*quat_tuple_from_matrix(np.asarray(rotation, dtype=float)))
+    rows = np.asarray(rotation, dtype=float)[:3, :3].tolist()
+    return _fused(*quat_of_rotation(*rows[0], *rows[1], *rows[2]))
+
+
+def fused_from_frame(frame: Frame) -> FusedAngles:
+    """:func:`fused_from_matrix` of the rotation of a `~qwalk.geometry.Frame`."""
+    (r00, r01, r02, _), (r10, r11, r12, _), (r20, r21, r22, _) = frame
+    return _fused(*quat_of_rotation(r00, r01, r02, r10, r11, r12, r20, r21, r22))
 
 
 def quat_from_fused(angles: FusedAngles | tuple[float, float, float, int]) -> np.ndarray:

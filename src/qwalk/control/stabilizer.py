@@ -55,13 +55,13 @@ from typing import TYPE_CHECKING
 from qwalk.control.config import StabilizerConfig
 from qwalk.control.feedforward import FeedForward
 from qwalk.control.footstep import FootstepAdaptation
-from qwalk.control.fused import FusedAngles, fused_from_matrix, fused_from_quat, quat_from_fused
+from qwalk.control.fused import FusedAngles, fused_from_frame, fused_from_quat, quat_from_fused
 from qwalk.control.phase_reset import PhaseReset
 from qwalk.control.pid import PID
 from qwalk.control.stability_stop import StabilityStop
 from qwalk.control.states import HOLD_STATES
 from qwalk.errors import ParameterError
-from qwalk.geometry import matrix_from_quat
+from qwalk.geometry import Frame, pose_frame, rotation_of_quat
 
 if TYPE_CHECKING:
     from collections.abc import Mapping
@@ -164,7 +164,7 @@ class Stabilizer:
         observation: Mapping[str, np.ndarray],
         dt: float,
         action: np.ndarray | None = None,
-    ) -> np.ndarray:
+    ) -> Frame:
         """One tick: drive the engine hooks and return the corrected ``support_to_trunk``.
 
         Args:
@@ -179,7 +179,8 @@ class Stabilizer:
             action: the joint targets sent on the previous tick (for the effort source).
 
         Returns:
-            (4, 4) pose of the trunk in the support-sole frame, corrected by the PID.
+            The pose of the trunk in the support-sole frame, corrected by the PID, as a
+            `~qwalk.geometry.Frame` (the rows of its (4, 4) matrix in floats).
         """
         state = output.state
         if state not in HOLD_STATES and self._last_state in _RESUMING_FROM:
@@ -194,8 +195,8 @@ class Stabilizer:
         self.phase_reset.update(engine, output, observation, dt, action)
         measured = fused_from_quat(observation["imu_quat"])
         self.stability_stop.update(engine, output, observation)
-        support_to_trunk = output.support_to_trunk
-        goal = fused_from_matrix(support_to_trunk[:3, :3])
+        support_to_trunk = pose_frame(*output.trunk_xyzrpy)
+        goal = fused_from_frame(support_to_trunk)
         self.footstep.update(engine, output, goal, measured, observation)
         if not self.config.pid.active or state in HOLD_STATES:
             self.last_error = self.last_correction = (0.0, 0.0)
@@ -203,24 +204,22 @@ class Stabilizer:
         return self._correct(support_to_trunk, goal, measured, dt)
 
     def _correct(
-        self, support_to_trunk: np.ndarray, goal: FusedAngles, measured: FusedAngles, dt: float
-    ) -> np.ndarray:
-        """(4, 4) ``support_to_trunk`` corrected by the PIDs on the fused-angle error: shifted
-        (mode ``"translation"``) or tilted (``"orientation"``)."""
+        self, support_to_trunk: Frame, goal: FusedAngles, measured: FusedAngles, dt: float
+    ) -> Frame:
+        """``support_to_trunk`` corrected by the PIDs on the fused-angle error: shifted (mode
+        ``"translation"``) or tilted (``"orientation"``)."""
         error_pitch = goal.pitch - measured.pitch
         error_roll = goal.roll - measured.roll
         u_pitch = self.pitch_pid.update(error_pitch, dt)
         u_roll = self.roll_pid.update(error_roll, dt)
         self.last_error = (error_pitch, error_roll)
         self.last_correction = (u_pitch, u_roll)
-        corrected = support_to_trunk.copy()
+        (r00, r01, r02, x), (r10, r11, r12, y), row2 = support_to_trunk
         if self.config.pid.mode == "translation":
-            corrected[0, 3] += u_pitch
-            corrected[1, 3] -= u_roll
-        else:
-            target = FusedAngles(goal.yaw, goal.pitch + u_pitch, goal.roll + u_roll, goal.hemi)
-            corrected[:3, :3] = matrix_from_quat(quat_from_fused(target))
-        return corrected
+            return (r00, r01, r02, x + u_pitch), (r10, r11, r12, y - u_roll), row2
+        target = FusedAngles(goal.yaw, goal.pitch + u_pitch, goal.roll + u_roll, goal.hemi)
+        rows = rotation_of_quat(*quat_from_fused(target))
+        return (*rows[0], x), (*rows[1], y), (*rows[2], row2[3])
 
     def adapt_command(
         self, cmd: tuple[float, float, float], params: WalkParams
@@ -229,9 +228,10 @@ class Stabilizer:
         :meth:`qwalk.control.footstep.FootstepAdaptation.adapt_command`)."""
         return self.footstep.adapt_command(cmd, params)
 
-    def flying_target(self, output: WalkOutput) -> np.ndarray:
-        """(4, 4) pose of the flying sole in the support frame, its orientation turned back by
-        the support foot's tip so that it lands level (see :class:`FootstepConfig`)."""
+    def flying_target(self, output: WalkOutput) -> Frame:
+        """The pose of the flying sole in the support frame (a `~qwalk.geometry.Frame`), its
+        orientation turned back by the support foot's tip so that it lands level (see
+        :class:`FootstepConfig`)."""
         return self.footstep.flying_target(output)
 
     def feed_forward(self, action: np.ndarray, dt: float) -> np.ndarray:

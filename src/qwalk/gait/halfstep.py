@@ -16,7 +16,6 @@ from qwalk.gait.knots import StepPlan, join, put_down_time, standing, step_knots
 from qwalk.gait.output import WalkOutput, WalkPlan, WalkState
 from qwalk.gait.params import WalkParams
 from qwalk.gait.splines import PoseSpline, State6
-from qwalk.geometry import pose_matrix
 
 __all__ = ["HalfStep", "plan_poses"]
 
@@ -110,8 +109,6 @@ class HalfStep:
             half_step_time=t,
             left_support=left_support,
             double_support=t < self.ds_end,
-            support_to_trunk=pose_matrix(*trunk),
-            support_to_flying=pose_matrix(*foot),
             trunk_xyzrpy=trunk,
             flying_xyzrpy=foot,
         )

@@ -11,7 +11,14 @@ from enum import IntEnum
 
 import numpy as np
 
-from qwalk.geometry import inverse_transform, pose_matrices
+from qwalk.geometry import (
+    Frame,
+    frame_inverse,
+    frame_product,
+    inverse_transform,
+    pose_matrices,
+    pose_matrix,
+)
 
 __all__ = ["WalkOutput", "WalkPlan", "WalkState", "trunk_to_soles"]
 
@@ -47,8 +54,6 @@ class WalkOutput:
         half_step_time: time since the start of the current half step [s].
         left_support: whether the left foot is the support foot.
         double_support: whether both feet are on the ground.
-        support_to_trunk: (4, 4) pose of the trunk in the support-sole frame [m].
-        support_to_flying: (4, 4) pose of the flying sole in the support-sole frame [m].
         trunk_xyzrpy: the trunk pose as ``(x, y, z [m], roll, pitch, yaw [rad])``, support frame.
         flying_xyzrpy: the flying-sole pose likewise. Rotations are Rz(yaw)·Ry(pitch)·Rx(roll).
     """
@@ -58,10 +63,19 @@ class WalkOutput:
     half_step_time: float
     left_support: bool
     double_support: bool
-    support_to_trunk: np.ndarray
-    support_to_flying: np.ndarray
     trunk_xyzrpy: tuple[float, float, float, float, float, float]
     flying_xyzrpy: tuple[float, float, float, float, float, float]
+
+    @property
+    def support_to_trunk(self) -> np.ndarray:
+        """(4, 4) pose of the trunk in the support-sole frame [m] (a new array; built on
+        demand, as the closed loop reads the poses as floats)."""
+        return pose_matrix(*self.trunk_xyzrpy)
+
+    @property
+    def support_to_flying(self) -> np.ndarray:
+        """(4, 4) pose of the flying sole in the support-sole frame [m] (a new array)."""
+        return pose_matrix(*self.flying_xyzrpy)
 
     @property
     def step_fraction(self) -> float:
@@ -74,17 +88,21 @@ class WalkOutput:
         ``trunk_to_support = support_to_trunk⁻¹`` and
         ``trunk_to_flying = support_to_trunk⁻¹ · support_to_flying``.
         """
-        return trunk_to_soles(self.support_to_trunk, self.support_to_flying, self.left_support)
+        trunk_to_support = inverse_transform(self.support_to_trunk)
+        trunk_to_flying = trunk_to_support @ self.support_to_flying
+        if self.left_support:
+            return trunk_to_support, trunk_to_flying
+        return trunk_to_flying, trunk_to_support
 
 
 def trunk_to_soles(
-    support_to_trunk: np.ndarray, support_to_flying: np.ndarray, left_support: bool
-) -> tuple[np.ndarray, np.ndarray]:
-    """The (4, 4) poses of the left and the right sole in the trunk frame, from the (4, 4) poses
-    of the trunk and of the flying sole in the support frame (:meth:`WalkOutput.trunk_to_soles`
-    without building a corrected output first, as the stabilizer's tick would)."""
-    trunk_to_support = inverse_transform(support_to_trunk)
-    trunk_to_flying = trunk_to_support @ support_to_flying
+    support_to_trunk: Frame, support_to_flying: Frame, left_support: bool
+) -> tuple[Frame, Frame]:
+    """The poses of the left and the right sole in the trunk frame, from those of the trunk and
+    of the flying sole in the support frame: :meth:`WalkOutput.trunk_to_soles` on
+    `~qwalk.geometry.Frame` s, for the closed loop's tick (which corrects the poses first)."""
+    trunk_to_support = frame_inverse(support_to_trunk)
+    trunk_to_flying = frame_product(trunk_to_support, support_to_flying)
     if left_support:
         return trunk_to_support, trunk_to_flying
     return trunk_to_flying, trunk_to_support

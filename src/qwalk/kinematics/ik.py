@@ -60,7 +60,7 @@ import mujoco
 import numpy as np
 
 from qwalk.errors import ParameterError
-from qwalk.geometry import SIDES
+from qwalk.geometry import SIDES, Frame
 from qwalk.kinematics.batch import BatchSolver
 from qwalk.kinematics.couplings import JointCoupling
 from qwalk.kinematics.fixed_base import FixedBaseLegs, fixed_base_legs
@@ -192,8 +192,8 @@ class LegIK:
 
     def solve(
         self,
-        trunk_to_left_sole: np.ndarray,
-        trunk_to_right_sole: np.ndarray,
+        trunk_to_left_sole: np.ndarray | Frame,
+        trunk_to_right_sole: np.ndarray | Frame,
         *,
         support: Side | None = None,
     ) -> IKResult:
@@ -204,7 +204,7 @@ class LegIK:
 
         Args:
             trunk_to_left_sole: (4, 4) homogeneous pose [m] of the left sole site in the trunk
-                frame.
+                frame, or its `~qwalk.geometry.Frame` (the closed loop's floats).
             trunk_to_right_sole: (4, 4) the same for the right sole site.
             support: the support sole, whose pose error then weighs `support_weight` times
                 more; None weighs both soles equally. It only matters where the two targets

@@ -11,6 +11,8 @@ import math
 import mujoco
 import numpy as np
 
+from qwalk.geometry import Frame
+
 __all__ = ["SoleErrors", "rotation_vector", "site_jacobians"]
 
 
@@ -35,9 +37,12 @@ class SoleErrors:
         identity = np.eye(4)[:3].tolist()
         self._targets = (identity, identity)
 
-    def set_targets(self, trunk_to_left_sole: np.ndarray, trunk_to_right_sole: np.ndarray) -> None:
-        """Copy the (4, 4) target poses of the left and the right sole (trunk frame)."""
-        self._targets = (trunk_to_left_sole[:3].tolist(), trunk_to_right_sole[:3].tolist())
+    def set_targets(
+        self, trunk_to_left_sole: np.ndarray | Frame, trunk_to_right_sole: np.ndarray | Frame
+    ) -> None:
+        """Copy the target poses of the left and the right sole (trunk frame): (4, 4) arrays, or
+        `~qwalk.geometry.Frame` s (the closed loop's, already floats)."""
+        self._targets = (_rows(trunk_to_left_sole), _rows(trunk_to_right_sole))
 
     @property
     def target_pos(self) -> np.ndarray:
@@ -85,6 +90,11 @@ class SoleErrors:
             rotation2.append(rx * rx + ry * ry + rz * rz)
         self.error[:] = values
         return max(position2), max(rotation2)
+
+
+def _rows(pose: np.ndarray | Frame) -> Frame | list[list[float]]:
+    """The top three rows of a (4, 4) pose as floats (a `Frame` is already that)."""
+    return pose[:3].tolist() if isinstance(pose, np.ndarray) else pose
 
 
 def rotation_vector(*rotation: float) -> tuple[float, float, float]:
