@@ -16,7 +16,7 @@ import numpy as np
 from qwalk.kinematics.fixed_base import FixedBaseLegs
 from qwalk.kinematics.reduced import ReducedCoordinates
 from qwalk.kinematics.settings import IKSettings
-from qwalk.kinematics.soles import SoleErrors, site_jacobians
+from qwalk.kinematics.soles import SoleErrors, jacobian_rows
 
 __all__ = ["NewtonSolver"]
 
@@ -65,6 +65,17 @@ class NewtonSolver:
             (slice(6 * i + 3, 6 * i + 6), data.site_xmat[site].reshape(3, 3), np.zeros((3, nv)))
             for i, site in enumerate(legs.site_ids)
         )
+        # What every step reads, looked up once (a step is a dozen MuJoCo calls, and a Python
+        # lookup around each costs as much as a small one of them): the Jacobian's row blocks
+        # per sole site, the flat views MuJoCo's vector calls take, and the constant part of
+        # the damping, c² + damping, summed first as before (each step the same to the bit).
+        self._jacobian_rows = jacobian_rows(legs.site_ids, self._jacobian)
+        self._hessian_flat = self._hessian.ravel()
+        self._identity_flat = self._identity.ravel()
+        self._reduced_hessian_flat = self._reduced_hessian.ravel()
+        self._metric_flat = reduced.metric.ravel()
+        self._posture = settings.posture_cost**2
+        self._damping = self._posture + settings.damping
 
     def weigh_soles(self, weights: list[float], yaw: float) -> None:
         """Weigh each sole's (left, right) error rows by `weights`, its yaw row by ``· yaw``."""
@@ -83,18 +94,18 @@ class NewtonSolver:
         Returns:
             math.inf: the step size is not measured here (no stall test without couplings).
         """
-        legs = self._legs
-        model, data = legs.model, self._data
-        jacobian, error, hessian, gradient = (
+        legs, model, data = self._legs, self._legs.model, self._data
+        qpos, step, gradient, hessian = self._qpos, self._step, self._gradient, self._hessian
+        self._site_jacobians()
+        self._normal_equations(
             self._jacobian,
             self._errors.error,
-            self._hessian,
-            self._gradient,
+            self._identity_flat,
+            hessian,
+            self._hessian_flat,
+            gradient,
         )
-        qpos, step = self._qpos, self._step
-        site_jacobians(model, data, legs.site_ids, jacobian)
-        posture = self._normal_equations(jacobian, error, self._identity, hessian, gradient)
-        mujoco.mju_addToScl(gradient, step, posture)
+        mujoco.mju_addToScl(gradient, step, self._posture)
         mujoco.mju_cholFactor(hessian, 0.0)
         mujoco.mju_cholSolve(step, hessian, gradient)
         mujoco.mju_addTo(qpos, step)
@@ -127,7 +138,7 @@ class NewtonSolver:
             self._reduced_gradient,
         )
         qpos, step, z, z_step = self._qpos, self._step, self._z, self._z_step
-        site_jacobians(model, data, legs.site_ids, jacobian)
+        self._site_jacobians()
         error[:] = self._errors.error
         for rows, site_rot, rot_jacobian in self._sole_rotations:
             # Rotation rows in the sole frame (as mink's FrameTask), where z is the sole normal.
@@ -137,9 +148,16 @@ class NewtonSolver:
         np.multiply(jacobian, self.row_weights[:, None], out=jacobian)
         np.multiply(error, self.row_weights, out=error)
         mujoco.mju_mulMatMat(reduced_jacobian, jacobian, reduced.expand)
-        posture = self._normal_equations(reduced_jacobian, error, reduced.metric, hessian, gradient)
+        self._normal_equations(
+            reduced_jacobian,
+            error,
+            self._metric_flat,
+            hessian,
+            self._reduced_hessian_flat,
+            gradient,
+        )
         mujoco.mju_mulMatTVec(z_step, reduced.expand, step)
-        mujoco.mju_addToScl(gradient, z_step, posture)
+        mujoco.mju_addToScl(gradient, z_step, self._posture)
         mujoco.mju_cholFactor(hessian, 0.0)
         mujoco.mju_cholSolve(z_step, hessian, gradient)
         np.take(qpos, reduced.independent, out=z)
@@ -151,27 +169,36 @@ class NewtonSolver:
         mujoco.mj_kinematics(model, data)
         return float(np.abs(z_step).max())
 
+    def _site_jacobians(self) -> None:
+        """The sole sites' Jacobians into the Jacobian buffer (`site_jacobians` with its row
+        views looked up once)."""
+        model, data = self._legs.model, self._data
+        mujoco.mj_comPos(model, data)
+        for site, linear, angular in self._jacobian_rows:
+            mujoco.mj_jacSite(model, data, linear, angular, site)
+
     def _normal_equations(
         self,
         jacobian: np.ndarray,
         error: np.ndarray,
-        metric: np.ndarray,
+        metric_flat: np.ndarray,
         hessian: np.ndarray,
+        hessian_flat: np.ndarray,
         gradient: np.ndarray,
-    ) -> float:
-        """The damped normal equations of a step, written into the buffers; returns ``c²``.
+    ) -> None:
+        """The damped normal equations of a step, written into the buffers.
 
-        ``hessian = JᵀJ + μ M`` with ``μ = c² + damping + lm_damping·|e|²``, ``gradient = Jᵀe``
-        and the step buffer ``q* - q`` (for the posture term the caller adds, in its coordinates).
+        ``hessian = JᵀJ + μ M`` with ``μ = c² + damping + lm_damping·|e|²`` (``hessian_flat``
+        and ``metric_flat`` are the flat views of it and of ``M``), the gradient buffer of
+        ``jacobian``'s width ``Jᵀe``, and the step buffer ``q* - q`` (for the posture term
+        ``c² (q* - q)`` the caller adds, in its coordinates).
         """
-        settings = self._settings
-        posture = settings.posture_cost**2
+        gradient = self._gradient if jacobian is self._jacobian else self._reduced_gradient
         mujoco.mju_mulMatTMat(hessian, jacobian, jacobian)
         mujoco.mju_addToScl(
-            hessian.ravel(),
-            metric.ravel(),
-            posture + settings.damping + settings.lm_damping * mujoco.mju_dot(error, error),
+            hessian_flat,
+            metric_flat,
+            self._damping + self._settings.lm_damping * mujoco.mju_dot(error, error),
         )
         mujoco.mju_mulMatTVec(gradient, jacobian, error)
         mujoco.mju_sub(self._step, self._legs.seed, self._qpos)
-        return posture

@@ -13,7 +13,7 @@ import numpy as np
 
 from qwalk.geometry import Frame
 
-__all__ = ["SoleErrors", "rotation_vector", "site_jacobians"]
+__all__ = ["SoleErrors", "jacobian_rows", "rotation_vector", "site_jacobians"]
 
 
 class SoleErrors:
@@ -134,6 +134,16 @@ def rotation_vector(*rotation: float) -> tuple[float, float, float]:
     return x * angle, y * angle, z * angle
 
 
+def jacobian_rows(
+    site_ids: tuple[int, ...], out: np.ndarray
+) -> tuple[tuple[int, np.ndarray, np.ndarray], ...]:
+    """Per site, its id and the views of `out` (6·n, nv) its linear and angular Jacobian go to."""
+    return tuple(
+        (site, out[6 * i : 6 * i + 3], out[6 * i + 3 : 6 * i + 6])
+        for i, site in enumerate(site_ids)
+    )
+
+
 def site_jacobians(
     model: mujoco.MjModel, data: mujoco.MjData, site_ids: tuple[int, ...], out: np.ndarray
 ) -> None:
@@ -142,5 +152,5 @@ def site_jacobians(
     Needs `mj_kinematics` of the current joint angles; it runs `mj_comPos` itself.
     """
     mujoco.mj_comPos(model, data)
-    for i, site in enumerate(site_ids):
-        mujoco.mj_jacSite(model, data, out[6 * i : 6 * i + 3], out[6 * i + 3 : 6 * i + 6], site)
+    for site, linear, angular in jacobian_rows(site_ids, out):
+        mujoco.mj_jacSite(model, data, linear, angular, site)
