@@ -24,6 +24,13 @@ to round-off (numpy's matrix products may sum in another order).
 """
 
 
+def clamp(value: float, lo: float, hi: float) -> float:
+    """``max(lo, min(hi, value))`` (the same for NaN, which gives ``hi``), in comparisons: the
+    closed loop clamps a few dozen floats per tick, where the builtins' calls are the cost."""
+    value = value if value < hi else hi
+    return value if value > lo else lo
+
+
 def wrap_angle(angle: float | np.ndarray) -> float | np.ndarray:
     """``angle`` [rad] wrapped to [-π, π) (a float or an array, elementwise)."""
     return (angle + math.pi) % (2.0 * math.pi) - math.pi

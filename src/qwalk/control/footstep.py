@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 from qwalk.control.checks import check_flag, check_number
 from qwalk.control.states import FLYING_STATES
 from qwalk.gait import WalkState
-from qwalk.geometry import Frame, pose_frame
+from qwalk.geometry import Frame, clamp, pose_frame
 
 if TYPE_CHECKING:
     from collections.abc import Mapping
@@ -184,8 +184,7 @@ def _adapt(signal: float, deadband: float | tuple[float, float], limit: float) -
     and ``above`` over it.
     """
     below, above = deadband if isinstance(deadband, tuple) else (deadband, deadband)
-    value = signal - max(-below, min(above, signal))
-    return max(-limit, min(limit, value))
+    return clamp(signal - clamp(signal, -below, above), -limit, limit)
 
 
 class FootstepAdaptation:

@@ -9,7 +9,7 @@ from typing import NamedTuple
 import numpy as np
 
 from qwalk.errors import ParameterError
-from qwalk.geometry import Frame, quat_of_rotation
+from qwalk.geometry import Frame, clamp, quat_of_rotation
 
 __all__ = [
     "FusedAngles",
@@ -40,7 +40,7 @@ class FusedAngles(NamedTuple):
 
 def asin_clamped(value: float) -> float:
     """``asin`` of ``value`` clamped to [−1, 1] (rounding may push a sine just past it) [rad]."""
-    return math.asin(max(-1.0, min(1.0, value)))
+    return math.asin(clamp(value, -1.0, 1.0))
 
 
 def fused_from_quat(quat: np.ndarray | tuple[float, ...]) -> FusedAngles:

@@ -214,7 +214,7 @@ class PhaseReset:
         if pressure.active and fraction > pressure.min_phase:
             start = LEGS_PER_FOOT if flying == "right" else 0
             # A Python sum of the four floats: numpy's sum of four adds them in the same order.
-            cells = np.asarray(observation["foot_pressure"])[start : start + LEGS_PER_FOOT]
+            cells = observation["foot_pressure"][start : start + LEGS_PER_FOOT]
             if sum(cells.tolist()) > pressure.threshold:
                 return True
         effort = sources.effort

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from qwalk.control.checks import check_flag, check_nested, check_number, field_error
+from qwalk.geometry import clamp
 
 __all__ = ["PID", "PIDConfig", "PIDGains"]
 
@@ -110,16 +111,17 @@ class PID:
     def update(self, error: float, dt: float) -> float:
         """The output for ``error`` after ``dt`` [s] since the last update."""
         g = self.gains
-        derivative = 0.0 if self._last_error is None or dt <= 0 else (error - self._last_error) / dt
+        last = self._last_error
+        derivative = 0.0 if last is None or dt <= 0 else (error - last) / dt
         self._last_error = error
         before = self.integral
-        self.integral += g.i * error * dt
+        integral = before + g.i * error * dt
         if g.antiwindup:
-            self.integral = max(-g.i_clamp, min(g.i_clamp, self.integral))
-        i_term = max(-g.i_clamp, min(g.i_clamp, self.integral))
-        raw = g.p * error + i_term + g.d * derivative
-        output = max(-g.limit, min(g.limit, raw))
-        if g.antiwindup and output != raw and (raw - output) * (self.integral - before) > 0:
+            integral = clamp(integral, -g.i_clamp, g.i_clamp)
+        self.integral = integral
+        raw = g.p * error + clamp(integral, -g.i_clamp, g.i_clamp) + g.d * derivative
+        output = clamp(raw, -g.limit, g.limit)
+        if g.antiwindup and output != raw and (raw - output) * (integral - before) > 0:
             # Saturated and the integral would drive further into saturation: freeze it.
             self.integral = before
         return output
