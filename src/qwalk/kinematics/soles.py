@@ -23,19 +23,26 @@ class SoleErrors:
         data: the fixed-base model's data, whose forward kinematics the solvers keep current.
         site_ids: the left and the right sole site.
 
-    Attributes:
-        error: (12,) per sole (left, right) the position error [m] then the rotation error
-            [rad], trunk frame, as `squared_errors` last computed them.
     """
 
     def __init__(self, data: mujoco.MjData, site_ids: tuple[int, ...]) -> None:
-        # A preallocated buffer, and views into MjData (whose arrays never move).
-        self.error = np.zeros(12)
-        self._sites = tuple(
-            (data.site_xpos[site], data.site_xmat[site].reshape(3, 3)) for site in site_ids
-        )
+        # A preallocated buffer, and views into MjData (whose arrays never move); the rotations
+        # flat, as their nine floats are read in one `tolist`.
+        self._error = np.zeros(12)
+        self._values: list[float] | None = None
+        self._sites = tuple((data.site_xpos[site], data.site_xmat[site]) for site in site_ids)
         identity = np.eye(4)[:3].tolist()
         self._targets = (identity, identity)
+
+    @property
+    def error(self) -> np.ndarray:
+        """(12,) per sole (left, right) the position error [m] then the rotation error [rad],
+        trunk frame, as `squared_errors` last computed them (a buffer the solvers step with;
+        written on demand, since the last computation of a solve needs no step)."""
+        if self._values is not None:
+            self._error[:] = self._values
+            self._values = None
+        return self._error
 
     def set_targets(
         self, trunk_to_left_sole: np.ndarray | Frame, trunk_to_right_sole: np.ndarray | Frame
@@ -55,7 +62,7 @@ class SoleErrors:
         return np.array([[row[:3] for row in target] for target in self._targets])
 
     def squared_errors(self) -> tuple[float, float]:
-        """Fill `error`; return the largest squared position [m²] and rotation [rad²] error.
+        """Set `error`; return the largest squared position [m²] and rotation [rad²] error.
 
         The error of each sole is (target position - position, rotation vector of
         target · current⁻¹), both in the trunk frame. It needs the forward kinematics of the
@@ -71,7 +78,7 @@ class SoleErrors:
         for (site_pos, site_rot), target in zip(self._sites, self._targets, strict=True):
             (t00, t01, t02, tx), (t10, t11, t12, ty), (t20, t21, t22, tz) = target
             px, py, pz = site_pos.tolist()
-            (s00, s01, s02), (s10, s11, s12), (s20, s21, s22) = site_rot.tolist()
+            s00, s01, s02, s10, s11, s12, s20, s21, s22 = site_rot.tolist()
             ex, ey, ez = tx - px, ty - py, tz - pz
             # target · siteᵀ, each entry a row-by-row dot product.
             rx, ry, rz = rotation_vector(
@@ -88,7 +95,7 @@ class SoleErrors:
             values += (ex, ey, ez, rx, ry, rz)
             position2.append(ex * ex + ey * ey + ez * ez)
             rotation2.append(rx * rx + ry * ry + rz * rz)
-        self.error[:] = values
+        self._values = values
         return max(position2), max(rotation2)
 
 
@@ -97,13 +104,22 @@ def _rows(pose: np.ndarray | Frame) -> Frame | list[list[float]]:
     return pose[:3].tolist() if isinstance(pose, np.ndarray) else pose
 
 
-def rotation_vector(*rotation: float) -> tuple[float, float, float]:
+def rotation_vector(
+    m0: float,
+    m1: float,
+    m2: float,
+    m3: float,
+    m4: float,
+    m5: float,
+    m6: float,
+    m7: float,
+    m8: float,
+) -> tuple[float, float, float]:
     """Rotation vector [rad] of the nine entries of a rotation matrix (row-major): MuJoCo's
     ``mju_mat2Quat`` then ``mju_quat2Vel(·, dt=1)``, in the same floating-point operations
     (Shepperd's quaternion from the largest of its components, normalised by the inverse of
     ``√((w² + x²) + (y² + z²))``; the angle ``2·atan2(|v|, w)`` wrapped to (−π, π] along the
     unit axis), so that the result equals MuJoCo's to the bit (tests/kinematics check it)."""
-    m0, m1, m2, m3, m4, m5, m6, m7, m8 = rotation
     if m0 + m4 + m8 > 0.0:
         w = 0.5 * math.sqrt(1.0 + m0 + m4 + m8)
         x, y, z = 0.25 * (m7 - m5) / w, 0.25 * (m2 - m6) / w, 0.25 * (m3 - m1) / w
