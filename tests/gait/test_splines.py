@@ -107,3 +107,19 @@ def test_pose_spline_evaluates_its_six_axes() -> None:
     np.testing.assert_allclose(values[1], 1.875)  # peak speed of a rest-to-rest quintic
     with pytest.raises(ValueError):
         PoseSpline.from_knots(knots[:5])
+
+
+def test_pos_is_the_array_evaluation_to_the_bit_in_any_order_of_times() -> None:
+    # pos skips the search while the time stays in the polynomial of its last one: times that
+    # walk forward tick by tick (the engine's), jump back and forth, leave the knots and land
+    # on them, including a step (two knots 1e-7 s apart).
+    spline = QuinticSpline(
+        [(0.0, 0.1, 0.2, 0.3), (0.05, 0.2), (0.1, 0.3), (0.1 + 1e-7, 0.5), (0.2, 0.25, 1.0, 0.0)]
+    )
+    rng = np.random.default_rng(0)
+    knots = [knot[0] for knot in spline.knots]
+    times = np.concatenate(
+        (np.arange(-0.02, 0.25, 0.008), rng.uniform(-0.1, 0.3, 500), knots, knots[::-1])
+    )
+    expected = spline(times)
+    assert [spline.pos(t) for t in times.tolist()] == expected.tolist()

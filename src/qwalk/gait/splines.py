@@ -68,7 +68,7 @@ class QuinticSpline:
         ValueError: no knot, a knot of the wrong length or a non-finite value.
     """
 
-    __slots__ = ("_coeffs", "_knots", "_starts", "_t_first", "_t_last")
+    __slots__ = ("_coeffs", "_knots", "_piece", "_starts", "_t_first", "_t_last")
 
     def __init__(self, knots: Iterable[Sequence[float]]) -> None:
         full: list[Knot] = []
@@ -106,6 +106,7 @@ class QuinticSpline:
         self._coeffs = coeffs
         self._t_first = starts[0]
         self._t_last = ends[-1]
+        self._piece = (math.inf, -math.inf, coeffs[0])  # (start, end, coefficients): none yet
 
     @property
     def knots(self) -> tuple[Knot, ...]:
@@ -129,12 +130,21 @@ class QuinticSpline:
         if t >= self._t_last:
             i = len(self._starts) - 1
             return self._coeffs[i], self._t_last - self._starts[i]
-        i = bisect_right(self._starts, t) - 1
-        return self._coeffs[i], t - self._starts[i]
+        starts = self._starts
+        i = bisect_right(starts, t) - 1
+        end = starts[i + 1] if i + 1 < len(starts) else self._t_last
+        self._piece = (starts[i], end, self._coeffs[i])
+        return self._coeffs[i], t - starts[i]
 
     def pos(self, t: float) -> float:
         """Position at time ``t`` [s] (clamped outside the knots)."""
-        (c0, c1, c2, c3, c4, c5), tau = self._locate(t)
+        # The engine's per-tick call, a dozen a tick: while t stays in the polynomial of the
+        # last search (the walk's time moves on by a tick), the search is skipped.
+        start, end, coefficients = self._piece
+        if start <= t < end:
+            (c0, c1, c2, c3, c4, c5), tau = coefficients, t - start
+        else:
+            (c0, c1, c2, c3, c4, c5), tau = self._locate(t)
         return c0 + tau * (c1 + tau * (c2 + tau * (c3 + tau * (c4 + tau * c5))))
 
     def vel(self, t: float) -> float:
