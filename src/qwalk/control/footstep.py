@@ -177,13 +177,9 @@ class FootstepConfig:
         check_number(self, "level_gain_y", lo=0.0, hi=1.0)
 
 
-def _adapt(signal: float, deadband: float | tuple[float, float], limit: float) -> float:
-    """``signal`` less its part inside the deadband, clipped to ``±limit``.
-
-    ``deadband`` is its half width, or ``(below, above)`` for one that reaches ``below`` under 0
-    and ``above`` over it.
-    """
-    below, above = deadband if isinstance(deadband, tuple) else (deadband, deadband)
+def _adapt(signal: float, below: float, above: float, limit: float) -> float:
+    """``signal`` less its part inside the deadband that reaches ``below`` under 0 and
+    ``above`` over it, clipped to ``±limit``."""
     return clamp(signal - clamp(signal, -below, above), -limit, limit)
 
 
@@ -305,17 +301,27 @@ class FootstepAdaptation:
             self.step_offset = (0.0, 0.0)
             self._level = (0.0, 0.0)
             return
-        gyro = observation["gyro"]
-        tip_x, rate_x = measured.pitch - goal.pitch, float(gyro[1])
-        tip_y, rate_y = goal.roll - measured.roll, -float(gyro[0])
+        gyro_x, gyro_y, _ = observation["gyro"].tolist()
+        tip_x, rate_x = measured.pitch - goal.pitch, gyro_y
+        tip_y, rate_y = goal.roll - measured.roll, -gyro_x
         self._level = (
             cfg.level_gain_x
-            * _adapt(tip_x, (cfg.level_deadband_backward, cfg.level_deadband_forward), math.inf),
-            cfg.level_gain_y * _adapt(tip_y, cfg.level_deadband_y, math.inf),
+            * _adapt(tip_x, cfg.level_deadband_backward, cfg.level_deadband_forward, math.inf),
+            cfg.level_gain_y * _adapt(tip_y, cfg.level_deadband_y, cfg.level_deadband_y, math.inf),
         )
         self.step_offset = (
-            _adapt(cfg.angle_gain_x * tip_x + cfg.rate_gain_x * rate_x, cfg.deadband_x, cfg.max_x),
-            _adapt(cfg.angle_gain_y * tip_y + cfg.rate_gain_y * rate_y, cfg.deadband_y, cfg.max_y),
+            _adapt(
+                cfg.angle_gain_x * tip_x + cfg.rate_gain_x * rate_x,
+                cfg.deadband_x,
+                cfg.deadband_x,
+                cfg.max_x,
+            ),
+            _adapt(
+                cfg.angle_gain_y * tip_y + cfg.rate_gain_y * rate_y,
+                cfg.deadband_y,
+                cfg.deadband_y,
+                cfg.max_y,
+            ),
         )
 
     def _replan(
