@@ -189,11 +189,10 @@ class NewtonSolver:
         """The damped normal equations of a step, written into the buffers.
 
         ``hessian = JᵀJ + μ M`` with ``μ = c² + damping + lm_damping·|e|²`` (``hessian_flat``
-        and ``metric_flat`` are the flat views of it and of ``M``), the gradient buffer of
-        ``jacobian``'s width ``Jᵀe``, and the step buffer ``q* - q`` (for the posture term
-        ``c² (q* - q)`` the caller adds, in its coordinates).
+        and ``metric_flat`` are the flat views of it and of ``M``), ``gradient = Jᵀe`` and the
+        step buffer ``q* - q`` (for the posture term ``c² (q* - q)`` the caller adds, in its
+        coordinates).
         """
-        gradient = self._gradient if jacobian is self._jacobian else self._reduced_gradient
         mujoco.mju_mulMatTMat(hessian, jacobian, jacobian)
         mujoco.mju_addToScl(
             hessian_flat,

@@ -22,7 +22,6 @@ class SoleErrors:
     Args:
         data: the fixed-base model's data, whose forward kinematics the solvers keep current.
         site_ids: the left and the right sole site.
-
     """
 
     def __init__(self, data: mujoco.MjData, site_ids: tuple[int, ...]) -> None:
