@@ -11,7 +11,9 @@ import math
 import mujoco
 import numpy as np
 
-__all__ = ["SoleErrors", "rotation_vector", "site_jacobians"]
+from qwalk.geometry import Frame
+
+__all__ = ["SoleErrors", "jacobian_rows", "rotation_vector", "site_jacobians"]
 
 
 class SoleErrors:
@@ -20,24 +22,33 @@ class SoleErrors:
     Args:
         data: the fixed-base model's data, whose forward kinematics the solvers keep current.
         site_ids: the left and the right sole site.
-
-    Attributes:
-        error: (12,) per sole (left, right) the position error [m] then the rotation error
-            [rad], trunk frame, as `squared_errors` last computed them.
     """
 
     def __init__(self, data: mujoco.MjData, site_ids: tuple[int, ...]) -> None:
-        # A preallocated buffer, and views into MjData (whose arrays never move).
-        self.error = np.zeros(12)
-        self._sites = tuple(
-            (data.site_xpos[site], data.site_xmat[site].reshape(3, 3)) for site in site_ids
-        )
+        # A preallocated buffer, and views into MjData (whose arrays never move); the rotations
+        # flat, as their nine floats are read in one `tolist`.
+        self._error = np.zeros(12)
+        self._values: list[float] | None = None
+        self._sites = tuple((data.site_xpos[site], data.site_xmat[site]) for site in site_ids)
         identity = np.eye(4)[:3].tolist()
         self._targets = (identity, identity)
 
-    def set_targets(self, trunk_to_left_sole: np.ndarray, trunk_to_right_sole: np.ndarray) -> None:
-        """Copy the (4, 4) target poses of the left and the right sole (trunk frame)."""
-        self._targets = (trunk_to_left_sole[:3].tolist(), trunk_to_right_sole[:3].tolist())
+    @property
+    def error(self) -> np.ndarray:
+        """(12,) per sole (left, right) the position error [m] then the rotation error [rad],
+        trunk frame, as `squared_errors` last computed them (a buffer the solvers step with;
+        written on demand, since the last computation of a solve needs no step)."""
+        if self._values is not None:
+            self._error[:] = self._values
+            self._values = None
+        return self._error
+
+    def set_targets(
+        self, trunk_to_left_sole: np.ndarray | Frame, trunk_to_right_sole: np.ndarray | Frame
+    ) -> None:
+        """Copy the target poses of the left and the right sole (trunk frame): (4, 4) arrays, or
+        `~qwalk.geometry.Frame` s (the closed loop's, already floats)."""
+        self._targets = (_rows(trunk_to_left_sole), _rows(trunk_to_right_sole))
 
     @property
     def target_pos(self) -> np.ndarray:
@@ -50,7 +61,7 @@ class SoleErrors:
         return np.array([[row[:3] for row in target] for target in self._targets])
 
     def squared_errors(self) -> tuple[float, float]:
-        """Fill `error`; return the largest squared position [m²] and rotation [rad²] error.
+        """Set `error`; return the largest squared position [m²] and rotation [rad²] error.
 
         The error of each sole is (target position - position, rotation vector of
         target · current⁻¹), both in the trunk frame. It needs the forward kinematics of the
@@ -66,7 +77,7 @@ class SoleErrors:
         for (site_pos, site_rot), target in zip(self._sites, self._targets, strict=True):
             (t00, t01, t02, tx), (t10, t11, t12, ty), (t20, t21, t22, tz) = target
             px, py, pz = site_pos.tolist()
-            (s00, s01, s02), (s10, s11, s12), (s20, s21, s22) = site_rot.tolist()
+            s00, s01, s02, s10, s11, s12, s20, s21, s22 = site_rot.tolist()
             ex, ey, ez = tx - px, ty - py, tz - pz
             # target · siteᵀ, each entry a row-by-row dot product.
             rx, ry, rz = rotation_vector(
@@ -83,17 +94,31 @@ class SoleErrors:
             values += (ex, ey, ez, rx, ry, rz)
             position2.append(ex * ex + ey * ey + ez * ez)
             rotation2.append(rx * rx + ry * ry + rz * rz)
-        self.error[:] = values
+        self._values = values
         return max(position2), max(rotation2)
 
 
-def rotation_vector(*rotation: float) -> tuple[float, float, float]:
+def _rows(pose: np.ndarray | Frame) -> Frame | list[list[float]]:
+    """The top three rows of a (4, 4) pose as floats (a `Frame` is already that)."""
+    return pose[:3].tolist() if isinstance(pose, np.ndarray) else pose
+
+
+def rotation_vector(
+    m0: float,
+    m1: float,
+    m2: float,
+    m3: float,
+    m4: float,
+    m5: float,
+    m6: float,
+    m7: float,
+    m8: float,
+) -> tuple[float, float, float]:
     """Rotation vector [rad] of the nine entries of a rotation matrix (row-major): MuJoCo's
     ``mju_mat2Quat`` then ``mju_quat2Vel(·, dt=1)``, in the same floating-point operations
     (Shepperd's quaternion from the largest of its components, normalised by the inverse of
     ``√((w² + x²) + (y² + z²))``; the angle ``2·atan2(|v|, w)`` wrapped to (−π, π] along the
     unit axis), so that the result equals MuJoCo's to the bit (tests/kinematics check it)."""
-    m0, m1, m2, m3, m4, m5, m6, m7, m8 = rotation
     if m0 + m4 + m8 > 0.0:
         w = 0.5 * math.sqrt(1.0 + m0 + m4 + m8)
         x, y, z = 0.25 * (m7 - m5) / w, 0.25 * (m2 - m6) / w, 0.25 * (m3 - m1) / w
@@ -124,6 +149,16 @@ def rotation_vector(*rotation: float) -> tuple[float, float, float]:
     return x * angle, y * angle, z * angle
 
 
+def jacobian_rows(
+    site_ids: tuple[int, ...], out: np.ndarray
+) -> tuple[tuple[int, np.ndarray, np.ndarray], ...]:
+    """Per site, its id and the views of `out` (6·n, nv) its linear and angular Jacobian go to."""
+    return tuple(
+        (site, out[6 * i : 6 * i + 3], out[6 * i + 3 : 6 * i + 6])
+        for i, site in enumerate(site_ids)
+    )
+
+
 def site_jacobians(
     model: mujoco.MjModel, data: mujoco.MjData, site_ids: tuple[int, ...], out: np.ndarray
 ) -> None:
@@ -132,5 +167,5 @@ def site_jacobians(
     Needs `mj_kinematics` of the current joint angles; it runs `mj_comPos` itself.
     """
     mujoco.mj_comPos(model, data)
-    for i, site in enumerate(site_ids):
-        mujoco.mj_jacSite(model, data, out[6 * i : 6 * i + 3], out[6 * i + 3 : 6 * i + 6], site)
+    for site, linear, angular in jacobian_rows(site_ids, out):
+        mujoco.mj_jacSite(model, data, linear, angular, site)
