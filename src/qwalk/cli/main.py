@@ -23,6 +23,7 @@ COMMANDS = (
     walking.register_plot,
     walking.register_walk,
     walking.register_evaluate,
+    walking.register_calibrate,
     checking.register_robot_check,
     studies.register_optimize,
     studies.register_export,

@@ -269,3 +269,43 @@ def _run_evaluate_robust(args: argparse.Namespace) -> int:
 
     Console().print(robust_table(robot, result))
     return 0
+
+
+def register_calibrate(commands: options.Commands) -> None:
+    calibrate = commands.add_parser(
+        "calibrate",
+        help="fit x_bias, y_bias and yaw_bias of a parameter set by stepping in place",
+    )
+    options.add_robot(calibrate)
+    options.add_params(calibrate)
+    calibrate.add_argument("--out", required=True, help="write the calibrated parameters here")
+    calibrate.add_argument("--rounds", type=int, default=3, help="walks in place (default 3)")
+    calibrate.add_argument(
+        "--seconds", type=float, default=10.0, help="length of each walk [s] (default 10)"
+    )
+    options.add_json(calibrate)
+    calibrate.set_defaults(run=_run_calibrate)
+
+
+def _run_calibrate(args: argparse.Namespace) -> int:
+    from qwalk.errors import QwalkError
+    from qwalk.evaluation.calibrate import calibrate_biases
+
+    if args.rounds < 1 or args.seconds <= 0:
+        raise QwalkError(
+            f"--rounds must be at least 1 and --seconds positive, got {args.rounds}, {args.seconds}"
+        )
+    robot, params = options.load_params(args)
+    calibration = calibrate_biases(robot, params, rounds=args.rounds, seconds=args.seconds)
+    calibration.params.to_yaml(args.out)
+    if args.json:
+        print(json.dumps(calibration.to_dict(), indent=2))
+        return 0
+    for number, done in enumerate(calibration.rounds, start=1):
+        vx, vy, wz = done.drift
+        fell = " (fell)" if done.fell else ""
+        print(f"round {number}: drift {vx:+.3f} m/s, {vy:+.3f} m/s, {wz:+.3f} rad/s{fell}")
+    p = calibration.params
+    biases = f"x_bias {p.x_bias:.4f}, y_bias {p.y_bias:.4f}, yaw_bias {p.yaw_bias:.4f}"
+    print(f"wrote {args.out}: {biases}")
+    return 0

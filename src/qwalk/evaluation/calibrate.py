@@ -1,0 +1,89 @@
+"""Biases that fit a gait: ``x_bias``, ``y_bias`` and ``yaw_bias`` from stepping in place.
+
+The three step offsets of :class:`~qwalk.gait.WalkParams` cancel the drift of a gait at zero
+command, and each robot's defaults carry values hand-calibrated for its default gait. Another
+gait drifts otherwise: Wolfgang's robust walk (``studies/wolfgang/robust/best.yaml``) steps
+back 0.068 m/s in place, so at 0.05 m/s forward it walks backward. A team calibrates them on
+its robot by letting it step in place and correcting what it drifts; :func:`calibrate_biases`
+does the same on the model, in rounds. Each round walks ``seconds`` at zero command (open loop,
+:func:`~qwalk.evaluation.walk.run_walk`, from standstill) and corrects each bias by what its
+drift says one half step of ``H = 1 / (2 freq)`` adds:
+
+    x_bias -= vx H,   y_bias -= 2 vy H (only every second step goes sideways),   yaw_bias -= wz H
+
+clipped to the parameters' bounds. The start from standstill is part of each round's mean, as it
+is of every run of the protocol.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from qwalk.evaluation.walk import run_walk
+from qwalk.gait import WalkParams
+from qwalk.robots import Robot
+
+__all__ = ["Calibration", "CalibrationRound", "calibrate_biases"]
+
+BIASES = ("x_bias", "y_bias", "yaw_bias")
+
+
+@dataclass(frozen=True, kw_only=True)
+class CalibrationRound:
+    """One walk in place: the biases it walked with and what it drifted."""
+
+    biases: tuple[float, float, float]
+    """(x_bias [m], y_bias [m], yaw_bias [rad]) of the round."""
+    drift: tuple[float, float, float]
+    """Mean (vx [m/s], vy [m/s], wz [rad/s]) at zero command."""
+    fell: bool
+
+
+@dataclass(frozen=True, kw_only=True)
+class Calibration:
+    """The calibrated parameters and the rounds that led to them (the last round walked the
+    parameters before its own correction)."""
+
+    params: WalkParams
+    rounds: tuple[CalibrationRound, ...]
+
+    def to_dict(self) -> dict[str, object]:
+        return {
+            "biases": {name: getattr(self.params, name) for name in BIASES},
+            "rounds": [asdict(round_) for round_ in self.rounds],
+        }
+
+
+def calibrate_biases(
+    robot: Robot, params: WalkParams, *, rounds: int = 3, seconds: float = 10.0, seed: int = 0
+) -> Calibration:
+    """``params`` with its three biases corrected by ``rounds`` walks in place (module docstring).
+
+    A round that falls ends the calibration with the biases it walked with: its drift is that of
+    a fall, not of the gait.
+    """
+    bounds = WalkParams.bounds()
+    done: list[CalibrationRound] = []
+    for _ in range(rounds):
+        report = run_walk(robot, params, (0.0, 0.0, 0.0), seconds, seed=seed)
+        vx, vy = report.mean_velocity
+        drift = (float(vx), float(vy), float(report.mean_yaw_rate))
+        done.append(
+            CalibrationRound(
+                biases=(params.x_bias, params.y_bias, params.yaw_bias),
+                drift=drift,
+                fell=report.fell,
+            )
+        )
+        if report.fell:
+            break
+        half = 0.5 / params.freq
+        steps = (drift[0] * half, 2.0 * drift[1] * half, drift[2] * half)
+        corrected = {
+            name: float(np.clip(getattr(params, name) - step, *bounds[name]))
+            for name, step in zip(BIASES, steps, strict=True)
+        }
+        params = params.replace(**corrected)
+    return Calibration(params=params, rounds=tuple(done))
