@@ -16,7 +16,8 @@ from qwalk.cli.main import main
 from qwalk.cli.report import breakdown_table, transfer_table
 from qwalk.errors import ParameterError, QwalkError
 from qwalk.evaluation import DIRECTIONS, ProtocolConfig, SpeedCap
-from qwalk.evaluation.robust import draw_perturbations
+from qwalk.evaluation.calibrate import calibrate_biases
+from qwalk.evaluation.robust import draw_perturbations, evaluate_perturbed
 from qwalk.optimize import StudyConfig, open_storage, optimize
 from qwalk.optimize.transfer import (
     HELD_OUT_SEED,
@@ -186,3 +187,34 @@ def test_cli_bad_transfer_input_is_one_line(
     assert "missing.yaml" in one_line_error(
         capsys, ["bench", "--transfer", "--params", str(missing)]
     )
+
+
+def test_each_model_can_walk_parameters_of_its_own() -> None:
+    perturbations = draw_perturbations(WOLFGANG, 1, HELD_OUT_SEED + 3)
+    own = WOLFGANG.default_params.replace(x_bias=0.0, yaw_bias=0.02)
+    kwargs = {"config": SHORT, "protocol": "fast", "directions": ("forward", "turn")}
+    mixed = evaluate_perturbed(
+        WOLFGANG, WOLFGANG.default_params, perturbations, model_params=[own], **kwargs
+    )
+    alone = evaluate_perturbed(WOLFGANG, own, perturbations, **kwargs)
+    assert mixed.perturbed[0].runs == alone.perturbed[0].runs
+    assert mixed.nominal.runs != alone.nominal.runs, "the nominal model walks the defaults"
+    with pytest.raises(ParameterError, match="2 parameter sets for 1 perturbed models"):
+        evaluate_perturbed(WOLFGANG, own, perturbations, model_params=[own, own], **kwargs)
+
+
+def test_calibrate_walks_each_model_with_biases_calibrated_on_it() -> None:
+    params = WOLFGANG.default_params.replace(x_bias=0.02)  # steps forward in place
+    kwargs = {"config": SHORT, "protocol": "fast"}
+    (transfer,) = bench_transfer(
+        WOLFGANG, [("drifting", params)], models=1, calibrate=True, **kwargs
+    )
+    (perturbation,) = transfer.result.perturbations
+    on_model = calibrate_biases(WOLFGANG, params, model=perturbation.apply(WOLFGANG)).params
+    on_nominal = calibrate_biases(WOLFGANG, params).params
+    assert on_model.x_bias != on_nominal.x_bias
+    expected = evaluate_perturbed(
+        WOLFGANG, on_nominal, [perturbation], model_params=[on_model], **kwargs
+    )
+    assert transfer.result.nominal.runs == expected.nominal.runs
+    assert transfer.result.perturbed[0].runs == expected.perturbed[0].runs

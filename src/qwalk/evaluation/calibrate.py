@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass
 
+import mujoco
 import numpy as np
 
 from qwalk.evaluation.walk import run_walk
@@ -57,9 +58,16 @@ class Calibration:
 
 
 def calibrate_biases(
-    robot: Robot, params: WalkParams, *, rounds: int = 3, seconds: float = 10.0, seed: int = 0
+    robot: Robot,
+    params: WalkParams,
+    *,
+    rounds: int = 3,
+    seconds: float = 10.0,
+    seed: int = 0,
+    model: mujoco.MjModel | None = None,
 ) -> Calibration:
-    """``params`` with its three biases corrected by ``rounds`` walks in place (module docstring).
+    """``params`` with its three biases corrected by ``rounds`` walks in place (module docstring)
+    on ``model`` (a perturbed robot, as a team calibrates its own; None: the robot's model).
 
     A round that falls ends the calibration with the biases it walked with: its drift is that of
     a fall, not of the gait.
@@ -67,7 +75,7 @@ def calibrate_biases(
     bounds = WalkParams.bounds()
     done: list[CalibrationRound] = []
     for _ in range(rounds):
-        report = run_walk(robot, params, (0.0, 0.0, 0.0), seconds, seed=seed)
+        report = run_walk(robot, params, (0.0, 0.0, 0.0), seconds, seed=seed, model=model)
         vx, vy = report.mean_velocity
         drift = (float(vx), float(vy), float(report.mean_yaw_rate))
         done.append(

@@ -247,9 +247,12 @@ def evaluate_perturbed(
     seed: int = 0,
     directions: tuple[str, ...] = tuple(DIRECTIONS),
     stabilizer: StabilizerConfig | None = None,
+    model_params: Sequence[WalkParams] | None = None,
 ) -> RobustResult:
     """:func:`evaluate_robust` on given perturbations (``perturbation_seed``: the seed they were
-    drawn with, if they were).
+    drawn with, if they were); ``model_params``: each perturbed model's own parameters (its
+    calibrated biases, say) instead of ``params``, which then only the nominal model walks.
+    Models of different parameters share no plans.
 
     Raises:
         ParameterError: no perturbation; ValueError: an unknown protocol.
@@ -260,20 +263,20 @@ def evaluate_perturbed(
     config = config or ProtocolConfig()
     start = time.perf_counter()
     shortcuts = shortcuts_of(protocol, config)
-    plans = SharedPlans() if stabilizer is None else None
+    if model_params is not None and len(model_params) != len(perturbations):
+        raise ParameterError(
+            f"{len(model_params)} parameter sets for {len(perturbations)} perturbed models"
+        )
+    plans = SharedPlans() if stabilizer is None and model_params is None else None
     trials = [TrialRunner(robot, params, config, seed, stabilizer, shortcuts, plans=plans)]
-    for perturbation in perturbations:
+    for perturbation, own in zip(
+        perturbations, model_params or [params] * len(perturbations), strict=True
+    ):
+        model = perturbation.apply(robot)
+        imu = perturbation.imu if stabilizer else None
         trials.append(
             TrialRunner(
-                robot,
-                params,
-                config,
-                seed,
-                stabilizer,
-                shortcuts,
-                model=perturbation.apply(robot),
-                plans=plans,
-                imu=perturbation.imu if stabilizer else None,
+                robot, own, config, seed, stabilizer, shortcuts, model=model, plans=plans, imu=imu
             )
         )
     try:

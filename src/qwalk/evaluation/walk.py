@@ -13,6 +13,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any, NamedTuple
 
+import mujoco
 import numpy as np
 
 from qwalk.control import StabilizerConfig, WalkController
@@ -116,6 +117,7 @@ def run_walk(
     seed: int = 0,
     stabilizer: StabilizerConfig | None = None,
     ramp: float = 0.0,
+    model: mujoco.MjModel | None = None,
 ) -> WalkReport:
     """Walk ``robot`` with ``params`` at command ``cmd`` for ``seconds`` in ``QuinticWalkEnv``.
 
@@ -130,6 +132,7 @@ def run_walk(
         stabilizer: Closed-loop stabilization of the controller (None: open loop).
         ramp: Seconds over which the command rises linearly from standstill to ``cmd``, as a
             walk on a field starts (0: the full command from the first tick).
+        model: The compiled model to walk on (a perturbed one, say); None: the robot's own.
 
     Raises:
         QwalkError: ``seconds`` is not positive, or a video was asked for without imageio.
@@ -142,7 +145,7 @@ def run_walk(
     params = robot.default_params if params is None else params
     if video is not None and not isinstance(video, VideoOptions):
         video = VideoOptions(path=video)
-    env = _env(robot, video)
+    env = _env(robot, video, model)
     film = _Film(video, env) if video is not None else None
     controller = WalkController(robot, params, control_dt=env.dt, stabilizer=stabilizer)
     try:
@@ -157,16 +160,17 @@ def run_walk(
     return _report(robot, cmd, seconds, env.dt, start, walked, path)
 
 
-def _env(robot: Robot, video: VideoOptions | None) -> QuinticWalkEnv:
+def _env(robot: Robot, video: VideoOptions | None, model: mujoco.MjModel | None) -> QuinticWalkEnv:
     """The walk's env: rendering frames of the video's size and camera if there is a video."""
     if video is None:
-        return QuinticWalkEnv(robot)
+        return QuinticWalkEnv(robot, model=model)
     return QuinticWalkEnv(
         robot,
         render_mode="rgb_array",
         width=video.width,
         height=video.height,
         camera=video.camera,
+        model=model,
     )
 
 

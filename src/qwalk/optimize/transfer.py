@@ -26,6 +26,7 @@ from pathlib import Path
 
 from qwalk.errors import ParameterError, QwalkError
 from qwalk.evaluation import DIRECTIONS, EvaluationResult, ProtocolConfig, RobustResult
+from qwalk.evaluation.calibrate import calibrate_biases
 from qwalk.evaluation.robust import draw_perturbations, evaluate_perturbed
 from qwalk.gait import WalkParams
 from qwalk.optimize.baseline import STUDIES
@@ -177,9 +178,13 @@ def bench_transfer(
     one_factor: bool = False,
     protocol: str = "paper",
     config: ProtocolConfig | None = None,
+    calibrate: bool = False,
 ) -> list[TransferResult]:
     """Each (label, params) of ``param_sets`` on the held-out set ``perturbation_seed`` of
-    ``models`` models, or with ``one_factor`` on the ends of the robot's ranges instead.
+    ``models`` models, or with ``one_factor`` on the ends of the robot's ranges instead; with
+    ``calibrate``, each model (the nominal one too) walks the set with its biases calibrated on
+    that model (:func:`~qwalk.evaluation.calibrate.calibrate_biases`), as a team calibrates them
+    on its robot.
 
     Raises:
         ParameterError: a seed below :data:`HELD_OUT_SEED`, ``models < 1``.
@@ -194,18 +199,22 @@ def bench_transfer(
         perturbations = draw_perturbations(robot, models, perturbation_seed)
         labels = tuple(f"seed ({perturbation_seed}, {index})" for index in range(models))
         seed = perturbation_seed
-    return [
-        TransferResult(
-            params=label,
-            result=evaluate_perturbed(
-                robot,
-                params,
-                perturbations,
-                perturbation_seed=seed,
-                protocol=protocol,
-                config=config,
-            ),
-            labels=labels,
+    results = []
+    for label, params in param_sets:
+        nominal, model_params = params, None
+        if calibrate:
+            nominal = calibrate_biases(robot, params).params
+            model_params = [
+                calibrate_biases(robot, params, model=p.apply(robot)).params for p in perturbations
+            ]
+        result = evaluate_perturbed(
+            robot,
+            nominal,
+            perturbations,
+            perturbation_seed=seed,
+            protocol=protocol,
+            config=config,
+            model_params=model_params,
         )
-        for label, params in param_sets
-    ]
+        results.append(TransferResult(params=label, result=result, labels=labels))
+    return results

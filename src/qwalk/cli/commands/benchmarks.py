@@ -81,6 +81,12 @@ def _add_transfer(bench: argparse.ArgumentParser) -> None:
         help="--transfer on each setting alone at each end of its range instead, per model",
     )
     bench.add_argument(
+        "--calibrate",
+        action="store_true",
+        help="--transfer with each set's biases calibrated on each model first, as a team "
+        "calibrates them on its robot (qwalk calibrate)",
+    )
+    bench.add_argument(
         "--protocol", choices=("paper", "fast"), default="paper", help="(--transfer; paper)"
     )
     options.add_max_speed(bench)
@@ -235,6 +241,7 @@ def _bench_transfer(args: argparse.Namespace) -> int:
         one_factor=args.one_factor,
         protocol=args.protocol,
         config=options.protocol_config(args),
+        calibrate=args.calibrate,
     )
     if args.json:
         print(json.dumps([result.to_dict() for result in results], indent=2))
