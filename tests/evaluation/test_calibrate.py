@@ -46,3 +46,12 @@ def test_the_cli_writes_the_calibrated_set_and_refuses_no_rounds(
     assert "round 1: drift -0.068 m/s" in first and out.is_file()
     assert WalkParams.from_yaml(out).x_bias > WalkParams.from_yaml(ROBUST).x_bias
     assert "--rounds must be at least 1" in one_line_error(capsys, [*args[:-1], "0"])
+
+
+def test_a_gait_that_walks_more_than_its_bias_settles_by_secant_steps() -> None:
+    # best.yaml walks 1.9 times each bias step: the planned step swings past zero, the third
+    # round's measured slope lands on it.
+    calibration = calibrate_biases(WOLFGANG, WalkParams.from_yaml(ROBUST.parents[1] / "best.yaml"))
+    first, second, third = (done.drift[0] for done in calibration.rounds)
+    assert first < -0.04 and second > 0.03, "the planned step overshoots"
+    assert abs(third) < 0.01

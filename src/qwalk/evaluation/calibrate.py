@@ -11,8 +11,9 @@ drift says one half step of ``H = 1 / (2 freq)`` adds:
 
     x_bias -= vx H,   y_bias -= 2 vy H (only every second step goes sideways),   yaw_bias -= wz H
 
-clipped to the parameters' bounds. The start from standstill is part of each round's mean, as it
-is of every run of the protocol.
+clipped to the parameters' bounds; from the third round on, each axis takes the slope the last
+two rounds measured instead (a secant step) where it is plausible. The start from standstill
+is part of each round's mean, as it is of every run of the protocol.
 """
 
 from __future__ import annotations
@@ -29,6 +30,8 @@ from qwalk.robots import Robot
 __all__ = ["Calibration", "CalibrationRound", "calibrate_biases"]
 
 BIASES = ("x_bias", "y_bias", "yaw_bias")
+SLOPE_TRUST = (0.25, 4.0)
+"""A measured drift-per-bias slope is used within these factors of the planned one [-]."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -88,10 +91,27 @@ def calibrate_biases(
         if report.fell:
             break
         half = 0.5 / params.freq
-        steps = (drift[0] * half, 2.0 * drift[1] * half, drift[2] * half)
+        slopes = _slopes(done, (1.0 / half, 0.5 / half, 1.0 / half))
         corrected = {
-            name: float(np.clip(getattr(params, name) - step, *bounds[name]))
-            for name, step in zip(BIASES, steps, strict=True)
+            name: float(np.clip(getattr(params, name) - v / slope, *bounds[name]))
+            for name, v, slope in zip(BIASES, drift, slopes, strict=True)
         }
         params = params.replace(**corrected)
     return Calibration(params=params, rounds=tuple(done))
+
+
+def _slopes(done: list[CalibrationRound], planned: tuple[float, float, float]) -> tuple[float, ...]:
+    """Drift per unit of bias, per axis: what the last two rounds measured (a secant step), where
+    it lies within :data:`SLOPE_TRUST` of the ``planned`` one; else the planned one. The planned
+    slope assumes every step walks its bias in full; Wolfgang's best.yaml walks 1.9 times it, so
+    plain steps swing past zero (-0.053, +0.045, -0.039 m/s) where secant steps settle."""
+    if len(done) < 2:
+        return planned
+    (b1, v1), (b2, v2) = ((r.biases, r.drift) for r in done[-2:])
+    slopes = []
+    for axis, expected in enumerate(planned):
+        moved = b2[axis] - b1[axis]
+        measured = (v2[axis] - v1[axis]) / moved if abs(moved) > 1e-6 else 0.0
+        low, high = SLOPE_TRUST
+        slopes.append(measured if low * expected <= measured <= high * expected else expected)
+    return tuple(slopes)
