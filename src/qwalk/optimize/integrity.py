@@ -126,9 +126,10 @@ def study_speed_cap(study: Study) -> SpeedCap | None:
 
 @dataclass(frozen=True, kw_only=True)
 class RobustScoring:
-    """How a robust study scored its trials, read back from its stamp's ``robustness``."""
+    """How a robust study scored its trials, read back from its stamp's ``robustness``: the
+    statistic of its models' speeds (what :func:`~qwalk.optimize.selection.select_best` ranks
+    its candidates by)."""
 
-    models: int
     objective: str
     quantile: float
 
@@ -139,13 +140,9 @@ def study_robustness(study: Study) -> RobustScoring | None:
     recorded = str(study.user_attrs.get("robustness", NOMINAL))
     if recorded == NOMINAL:
         return None
-    count, objective, _ = recorded.split(", ", 2)
+    objective = recorded.split(", ")[1]
     name, _, quantile = objective.partition(" ")
-    return RobustScoring(
-        models=int(count.split()[0]),
-        objective=name,
-        quantile=float(quantile) if quantile else DEFAULT_QUANTILE,
-    )
+    return RobustScoring(objective=name, quantile=float(quantile) if quantile else DEFAULT_QUANTILE)
 
 
 def _qwalk_version() -> str:
