@@ -46,6 +46,16 @@ OPT_2022_SWAY = ("freq", "double_support_ratio", "trunk_phase", "trunk_swing")
 """The engine parameters where Wolfgang's defaults left the Opt-2022 gait (its robot.yaml)."""
 
 
+HELD_GAIT = Path(__file__).parent / "data" / "wolfgang_held.yaml"
+"""A Wolfgang gait whose feet hold: it walks every way under protocol 4, where the default gait
+slides 0.9-1.4 cm per stance and scores 0 (trial 165 of a calibrated recipe pilot; fast ladder
+0.301 / 0.065 / 0.096 m/s, 0.788 rad/s, f = 0.716; paper 0.709)."""
+
+
+def held_gait() -> WalkParams:
+    return WalkParams.from_yaml(HELD_GAIT)
+
+
 def opt_2022_gait(robot: Robot) -> WalkParams:
     """``robot``'s defaults with the Opt-2022 step timing and sway: the gait on which the
     stabilizer's mechanisms and gains were set (the current default sways wider and stays longer

@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from _cli import one_line_error
+from _robots import HELD_GAIT
 from qwalk.cli.main import main
 from qwalk.robots import list_robots, load_robot
 
@@ -164,7 +165,7 @@ def test_bench_push_plot_needs_curves_and_a_folder(
 
 
 def test_evaluate_json_has_the_figures_per_direction(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["evaluate", "--protocol", "fast", "--json"]) == 0
+    assert main(["evaluate", "--protocol", "fast", "--params", str(HELD_GAIT), "--json"]) == 0
     result = json.loads(capsys.readouterr().out)
     assert set(result["plausibility"]) == {"standing", "forward", "backward", "sideward", "turn"}
     forward = result["plausibility"]["forward"]

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+from _robots import held_gait
 from qwalk.evaluation import DIRECTIONS, ProtocolConfig, evaluate, scalarize
 from qwalk.evaluation.runner import NO_SHORTCUTS, Shortcuts, TrialRunner
 from qwalk.robots import load_robot
@@ -49,11 +50,11 @@ def test_distance_factor_is_the_ramp_integral() -> None:
 
 @pytest.mark.slow
 def test_same_parameters_and_seed_give_the_same_numbers() -> None:
-    first = evaluate(WOLFGANG, WOLFGANG.default_params, protocol="fast", seed=3)
-    second = evaluate(WOLFGANG, WOLFGANG.default_params, protocol="fast", seed=3)
+    first = evaluate(WOLFGANG, held_gait(), protocol="fast", seed=3)
+    second = evaluate(WOLFGANG, held_gait(), protocol="fast", seed=3)
     assert _comparable(first) == _comparable(second)
     assert first.standing
-    assert first.max_speeds["forward"] > 0.3
+    assert first.max_speeds["forward"] > 0.25
 
 
 def test_a_set_that_falls_at_once_scores_zero_quickly() -> None:
@@ -69,7 +70,7 @@ def test_a_set_that_falls_at_once_scores_zero_quickly() -> None:
 
 
 def test_runs_record_commanded_achieved_and_drift() -> None:
-    result = evaluate(WOLFGANG, WOLFGANG.default_params, protocol="fast", directions=("sideward",))
+    result = evaluate(WOLFGANG, held_gait(), protocol="fast", directions=("sideward",))
     sideward = [run for run in result.runs if run.direction == "sideward"]
     assert sideward, "the sideward ladder ran"
     increment = ProtocolConfig().increments["sideward"]
@@ -134,7 +135,8 @@ def test_fast_search_is_never_lower_than_the_paper_where_the_ladder_dips() -> No
 def test_the_fast_ladder_ends_an_overdriven_run_at_once_and_the_paper_does_not() -> None:
     # At a tenth of its rated speed every leg joint of the default walk is "overdriven" in the first
     # second: the verdict cannot change, so the fast ladder stops there; the paper runs 12 s.
-    strict = ProtocolConfig(overdrive_ratio=0.1)
+    # (Its slide per stance is not judged: the paper's run would end as skating.)
+    strict = ProtocolConfig(overdrive_ratio=0.1, skating_slide=None)
     results = {
         protocol: evaluate(
             WOLFGANG,

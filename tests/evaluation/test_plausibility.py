@@ -10,8 +10,15 @@ import pytest
 
 from _robots import opt_2022_gait
 from qwalk.control import StabilizerConfig
-from qwalk.evaluation import ProtocolConfig, plausibility, run_walk
+from qwalk.evaluation import (
+    PROTOCOL_VERSION,
+    ProtocolConfig,
+    plausibility,
+    run_walk,
+    versioned_config,
+)
 from qwalk.evaluation.protocol import RunRecord, measure_run
+from qwalk.evaluation.protocol_config import MIN_JUDGED_STANCES
 from qwalk.evaluation.runner import TrialRunner
 from qwalk.gait import WalkParams
 from qwalk.robots import load_robot
@@ -151,11 +158,43 @@ def test_a_walk_on_ice_is_scored_as_a_fall_for_skating() -> None:
     assert record.plausibility.slip_single > ProtocolConfig().skating_slip_single
 
 
-def test_the_default_walk_on_the_grass_is_not_skating() -> None:
-    record = _forward_run()
+def test_the_default_walk_on_the_grass_does_not_slip() -> None:
+    record = _forward_run(config=versioned_config(3))  # protocol 3 judged slip only
     assert not record.fell, record.reason
     assert record.plausibility is not None
     assert record.plausibility.seconds == pytest.approx(ProtocolConfig().ramp_seconds)
+
+
+def test_feet_that_slide_more_than_the_limit_per_stance_are_skating() -> None:
+    # The default walk keeps its slip under both limits but drags a lightly loaded foot about
+    # 0.9 cm per stance while the weight moves across; on ten times the friction the same feet
+    # hold, so it is the grip, not the measure.
+    record = _forward_run()
+    figures = record.plausibility
+    assert figures is not None and figures.stances >= MIN_JUDGED_STANCES
+    assert figures.slip_single <= ProtocolConfig().skating_slip_single
+    assert figures.slip_double <= ProtocolConfig().skating_slip_double
+    assert figures.slide_per_stance > ProtocolConfig().skating_slide
+    assert record.fell and record.reason.startswith("skating: slide")
+
+    trial = _trial()
+    try:
+        trial.env.model.geom_friction[trial.env.model.geom("floor").id, 0] *= 10.0
+        trial.reinitialise()
+        gripped = measure_run(trial, "forward", 0.2)
+    finally:
+        trial.close()
+    assert gripped.plausibility is not None
+    assert gripped.plausibility.slide_per_stance < 0.5 * ProtocolConfig().skating_slide
+    assert not gripped.fell, gripped.reason
+
+
+def test_each_protocol_version_has_its_own_rules() -> None:
+    assert versioned_config(PROTOCOL_VERSION) == ProtocolConfig()
+    assert versioned_config(3).skating_slide is None
+    assert versioned_config(3, ramp=((1.0, 1.0),)).ramp == ((1.0, 1.0),)
+    with pytest.raises(ValueError, match="unknown protocol version 2"):
+        versioned_config(2)
 
 
 def test_feet_that_slide_in_double_support_are_skating_too() -> None:
@@ -170,8 +209,11 @@ def test_feet_that_slide_in_double_support_are_skating_too() -> None:
 
 def test_the_closed_loop_records_the_same_figures() -> None:
     # The stabilizer's gains were set on the Opt-2022 gait; on the current default's wider sway
-    # its feet slide 0.066 m/s in double support at 0.2 m/s, so it runs on the gait it was set on.
-    record = _forward_run(StabilizerConfig(), params=opt_2022_gait(WOLFGANG))
+    # its feet slide 0.066 m/s in double support at 0.2 m/s, so it runs on the gait it was set on
+    # (which slides more than protocol 4's limit per stance; protocol 3 judged slip alone).
+    record = _forward_run(
+        StabilizerConfig(), config=versioned_config(3), params=opt_2022_gait(WOLFGANG)
+    )
     figures = record.plausibility
     assert not record.fell and figures is not None
     assert figures.seconds == pytest.approx(ProtocolConfig().ramp_seconds)
@@ -182,7 +224,7 @@ def test_the_closed_loop_records_the_same_figures() -> None:
 def test_a_walk_beyond_its_servos_rated_speed_is_overdriving() -> None:
     # The default walk at 0.2 m/s keeps its joints under 0.95 of their rating; with the limit at
     # half the rating the same run cannot count.
-    strict = ProtocolConfig(overdrive_ratio=0.5)
+    strict = ProtocolConfig(overdrive_ratio=0.5, skating_slide=None)  # judged for speed alone
     record = _forward_run(config=strict)
     assert record.plausibility is not None
     assert 0.5 < record.plausibility.peak_speed_ratio < ProtocolConfig().overdrive_ratio

@@ -21,8 +21,10 @@ SHORT = ProtocolConfig(
     standing_seconds=0.5,
     increments={"forward": 0.1, "backward": 0.05, "sideward": 0.025, "turn": 0.25},
     speed_cap=CAP,
+    skating_slide=None,
 )
-"""2 s runs under :data:`CAP`."""
+"""2 s runs under :data:`CAP`; the slide per stance is not judged: a 1.5 s ramp has a few stances,
+most of them the start's, and what is tested is the ladder."""
 DIRECTIONS = ("forward", "backward", "turn")
 
 

@@ -7,9 +7,9 @@ from pathlib import Path
 
 import pytest
 
+from _robots import HELD_GAIT
 from qwalk.cli.main import main
 from qwalk.optimize import STUDIES, Summary, bench_recipe, bench_trial, fast_against_paper
-from qwalk.robots import load_robot
 
 pytestmark = pytest.mark.slow
 
@@ -34,13 +34,11 @@ def test_the_recipe_section_runs_two_workers_and_reads_the_committed_study() -> 
 
 def test_the_agreement_rescores_a_fast_study_with_the_papers_ladder(tmp_path: Path) -> None:
     url = f"journal:///{tmp_path}/fast.log"
-    defaults = tmp_path / "defaults.yaml"
-    load_robot("wolfgang").default_params.to_yaml(defaults)
     args = ["optimize", "--robot", "wolfgang", "--storage", url, "--sampler", "random"]
-    assert main([*args, "--trials", "3", "--enqueue", str(defaults)]) == 0
+    assert main([*args, "--trials", "3", "--enqueue", str(HELD_GAIT)]) == 0
     figures = fast_against_paper("wolfgang", "wolfgang-random", url, trials=3, jobs=1)
     assert figures.trials == 3
-    # The enqueued defaults walk: both ladders find a speed, the paper's with more seconds.
+    # The enqueued held gait walks: both ladders find a speed, the paper's with more seconds.
     assert figures.best_fast > 0.0 and figures.best_paper > 0.0
     assert figures.best_difference == pytest.approx(
         abs(figures.best_fast - figures.best_paper) / figures.best_paper

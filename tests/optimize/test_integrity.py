@@ -50,7 +50,8 @@ def test_a_new_study_records_its_protocol_version_model_hash_and_qwalk_version(
     robot = load_robot("wolfgang")
     attrs = open_study(_config(tmp_path), robot).user_attrs
     assert attrs["protocol"] == "fast"
-    assert attrs["protocol_version"] == PROTOCOL_VERSION == 3
+    assert attrs["protocol_version"] == PROTOCOL_VERSION == 4
+    assert attrs["biases"] == "calibrated 2 x 6 s"
     assert attrs["model_hash"] == model_hash(robot)
     assert attrs["qwalk_version"]
 
@@ -74,7 +75,7 @@ def test_resuming_with_another_protocol_version_or_model_is_refused_unless_allow
     assert "protocol fast" not in str(refused.value), "only what differs is named"
 
     study.set_user_attr("protocol_version", PROTOCOL_VERSION - 1)
-    with pytest.raises(MixedStudyError, match=r"protocol version 2 \(this run: 3\)"):
+    with pytest.raises(MixedStudyError, match=r"protocol version 3 \(this run: 4\)"):
         open_study(_config(tmp_path), robot)
 
     mixed = open_study(_config(tmp_path, protocol="paper", allow_mixed=True), robot)

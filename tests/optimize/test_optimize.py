@@ -15,6 +15,7 @@ import pytest
 import yaml
 from optuna.trial import TrialState
 
+from _robots import HELD_GAIT
 from qwalk.cli.export import bitbots_layout
 from qwalk.cli.main import main
 from qwalk.gait import WalkParams
@@ -29,7 +30,6 @@ from qwalk.optimize import (
     open_storage,
     trial_scalarized,
 )
-from qwalk.robots import load_robot
 
 pytestmark = pytest.mark.slow
 
@@ -97,13 +97,10 @@ def test_recipe_switches_from_multivariate_to_independent(tmp_path: Path) -> Non
 
 def test_export_picks_a_candidate_of_the_rule_and_loads_back(tmp_path: Path) -> None:
     url = f"journal:///{tmp_path}/e.log"
-    robot = load_robot("wolfgang")
-    defaults = tmp_path / "defaults.yaml"
-    robot.default_params.to_yaml(defaults)
     args = ["optimize", "--robot", "wolfgang", "--storage", url, "--sampler", "random"]
-    assert main([*args, "--trials", "3", "--enqueue", str(defaults)]) == 0
+    assert main([*args, "--trials", "3", "--enqueue", str(HELD_GAIT)]) == 0
     study = _study("wolfgang-random", url)
-    assert trial_scalarized(study.trials[0]) > 0.5, "the enqueued hand-tuned walk scores"
+    assert trial_scalarized(study.trials[0]) > 0.5, "the enqueued held gait scores"
     out = tmp_path / "best.yaml"
     assert main(["export", "--study", "wolfgang-random", "--storage", url, "--out", str(out)]) == 0
     exported = WalkParams.from_yaml(out)
@@ -133,9 +130,7 @@ def test_kill_9_of_a_worker_fails_its_trial_keeps_the_rest_and_the_study_goes_on
     tmp_path: Path,
 ) -> None:
     url = f"journal:///{tmp_path}/k.log"
-    robot = load_robot("wolfgang")
-    defaults = tmp_path / "defaults.yaml"
-    robot.default_params.to_yaml(defaults)
+    defaults = HELD_GAIT
     base = [sys.executable, "-m", "qwalk.cli", "optimize", "--robot", "wolfgang", "--storage", url]
     base += ["--sampler", "motpe", "--seed", "1"]
     two_more = ["optimize", "--robot", "wolfgang", "--storage", url, "--sampler", "motpe"]
@@ -179,10 +174,8 @@ def test_a_trial_failed_as_stale_by_another_worker_does_not_end_its_worker(
     # A heartbeat every 60 s with 1 s of grace: every trial longer than a second goes stale, and
     # the other worker fails it when it starts its next trial, before its result is told.
     url = f"sqlite:///{tmp_path}/stale.db"
-    defaults = tmp_path / "defaults.yaml"
-    load_robot("wolfgang").default_params.to_yaml(defaults)
     args = ["optimize", "--robot", "wolfgang", "--storage", url, "--sampler", "random"]
-    args += ["--trials", "24", "--jobs", "2", "--enqueue", str(defaults)]
+    args += ["--trials", "24", "--jobs", "2", "--enqueue", str(HELD_GAIT)]
     assert main([*args, "--heartbeat-interval", "60", "--grace-period", "1"]) == 0
     trials = _study("wolfgang-random", url).trials
     assert len(trials) >= 24

@@ -11,8 +11,9 @@ import pytest
 from optuna.trial import TrialState
 
 from _cli import one_line_error
+from _robots import held_gait
 from qwalk.errors import QwalkError
-from qwalk.evaluation import DIRECTIONS
+from qwalk.evaluation import DIRECTIONS, SpeedCap
 from qwalk.optimize import MixedStudyError, StudyConfig, open_storage, open_study, optimize
 from qwalk.robots import load_robot
 
@@ -28,7 +29,7 @@ def _config(url: str, objective: str, trials: int, **extra: object) -> StudyConf
         trials=trials,
         robust=2,
         robust_objective=objective,
-        enqueue=(WOLFGANG.default_params,),  # a first trial that walks
+        enqueue=(held_gait(),),  # a first trial that walks
         **extra,  # type: ignore[arg-type]
     )
 
@@ -39,12 +40,17 @@ def test_a_robust_study_scores_the_statistic_and_resumes(
     tmp_path: Path, objective: str, statistic: object
 ) -> None:
     url = f"journal:///{tmp_path}/robust.log"
-    optimize(_config(url, objective, trials=1, robust_quantile=0.5))
-    optimize(_config(url, objective, trials=2, jobs=2, robust_quantile=0.5))  # resumes it
+    # At the first rungs (the cap) the held gait walks on at least one of the two models.
+    extra = {"robust_quantile": 0.5, "max_speed": SpeedCap.parse("0.05 0.025 0.25")}
+    optimize(_config(url, objective, trials=1, **extra))
+    optimize(_config(url, objective, trials=2, jobs=2, **extra))  # resumes it
     study = optuna.load_study(study_name="robust", storage=open_storage(url))
     assert [trial.state for trial in study.trials] == [TrialState.COMPLETE] * 3
     assert study.user_attrs["robustness"].startswith(f"2 models, {objective}")
-    assert max(study.trials[0].values) > 0.0
+    first = study.trials[0].user_attrs
+    assert any(max(first[f"robust_{name}_max_speeds"]) > 0.0 for name in DIRECTIONS), (
+        "a model walks, so the statistic is not one of zeros alone"
+    )
     for trial in study.trials:
         assert trial.user_attrs["perturbation_seed"] == trial.number
         for value, name in zip(trial.values, DIRECTIONS, strict=True):

@@ -7,6 +7,7 @@ from pathlib import Path
 import optuna
 import pytest
 
+from _robots import held_gait
 from _studies import stored_trial
 from qwalk.cli.main import main
 from qwalk.evaluation import SpeedCap, evaluate
@@ -81,16 +82,16 @@ def test_export_writes_the_rules_pick_and_trial_n_on_request(
 ) -> None:
     robot = load_robot("wolfgang")
     lopsided_params = robot.default_params.replace(freq=2.4, foot_rise=0.1)
-    study = _study(tmp_path, [LOPSIDED, BALANCED], params={0: lopsided_params})
+    study = _study(tmp_path, [LOPSIDED, BALANCED], params={0: lopsided_params, 1: held_gait()})
     url = f"journal:///{tmp_path}/s.log"
     pick = select_best(study, robot)
     assert pick.trial.number == 1
-    assert all(speed > 0.0 for speed in pick.result.max_speeds.values()), "defaults walk"
+    assert all(speed > 0.0 for speed in pick.result.max_speeds.values()), "the held gait walks"
 
     export = ["export", "--study", "wolfgang-motpe", "--storage", url]
     out = tmp_path / "best.yaml"
     assert main([*export, "--out", str(out)]) == 0
-    assert WalkParams.from_yaml(out) == robot.default_params
+    assert WalkParams.from_yaml(out) == held_gait()
     assert "trial 1" in capsys.readouterr().out
     assert main([*export, "--out", str(out), "--trial", "0"]) == 0
     assert WalkParams.from_yaml(out) == lopsided_params
@@ -104,12 +105,12 @@ def test_export_writes_the_rules_pick_and_trial_n_on_request(
 def test_a_robust_studys_pick_is_the_most_robust_candidate_not_the_nominal_best(
     tmp_path: Path,
 ) -> None:
-    # Measured on the 8 validation models at the first rungs: more double support is the best
-    # gait on the nominal model (f 0.172) and the worst on the perturbed ones (mean 0.045); a
-    # lower foot rise walks them best (mean 0.114) though the nominal model likes it less.
+    # Measured on the 8 validation models at the first rungs: the held gait is the best on the
+    # nominal model (f 0.200, at the cap in every direction) and walks the perturbed ones worse
+    # (mean 0.146) than the same gait stepping at 1.65 Hz (mean 0.162, nominal 0.183).
     robot = load_robot("wolfgang")
-    fragile = robot.default_params.replace(double_support_ratio=0.3)
-    robust = robot.default_params.replace(foot_rise=0.05)
+    fragile = held_gait()
+    robust = fragile.replace(freq=1.65)
     config = StudyConfig(
         robot="wolfgang",
         sampler="motpe",

@@ -10,6 +10,7 @@ import optuna
 import pytest
 from optuna.trial import TrialState
 
+from _robots import held_gait
 from qwalk.evaluation import DIRECTIONS, SpeedCap
 from qwalk.optimize import MixedStudyError, StudyConfig, open_storage, open_study, optimize
 from qwalk.optimize.integrity import NO_CAP, StudyStamp, study_speed_cap
@@ -28,7 +29,7 @@ def _config(url: str, **changes: object) -> StudyConfig:
         study_name="capped",
         trials=1,
         max_speed=CAP,
-        enqueue=(WOLFGANG.default_params,),  # a first trial that walks
+        enqueue=(held_gait(),),  # a first trial that walks
     )
     return replace(config, **changes)  # type: ignore[arg-type]
 
@@ -46,7 +47,7 @@ def test_capped_trials_climb_under_the_cap_and_record_it(
     optimize(_config(url, sampler=sampler, robust=robust, trials=2, jobs=2))  # resumes it
     trials = _trials(url)
     assert [trial.state for trial in trials] == [TrialState.COMPLETE] * 3
-    assert trials[0].user_attrs["forward_max_speed"] > 0.0, "the default gait walks"
+    assert trials[0].user_attrs["forward_max_speed"] > 0.0, "the held gait walks"
     for trial in trials:
         assert trial.user_attrs["speed_cap"] == [0.05, 0.025, 0.25]
         for name in DIRECTIONS:
@@ -79,7 +80,9 @@ def test_a_study_stamped_before_caps_is_uncapped(tmp_path: Path) -> None:
     for name in ("protocol", "protocol_version", "model_hash", "qwalk_version", "robustness"):
         old.set_user_attr(name, getattr(stamp, name))
     assert study_speed_cap(old) is None
+    # Stamped before biases were recorded too: it walked the robot's fixed ones.
+    fixed = {"sampler": "tpe", "calibrate_biases": False}
     with pytest.raises(MixedStudyError, match=r"speed cap none \(this run: 0.05"):
-        open_study(_config(url, sampler="tpe"), WOLFGANG)
-    resumed = open_study(_config(url, sampler="tpe", max_speed=None), WOLFGANG)
+        open_study(_config(url, **fixed), WOLFGANG)
+    resumed = open_study(_config(url, **fixed, max_speed=None), WOLFGANG)
     assert resumed.user_attrs["speed_cap"] == NO_CAP

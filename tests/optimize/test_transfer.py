@@ -38,8 +38,10 @@ SHORT = ProtocolConfig(
     standing_seconds=0.5,
     increments={"forward": 0.1, "backward": 0.05, "sideward": 0.025, "turn": 0.25},
     speed_cap=SpeedCap(vx=0.2, vy=0.05, wz=0.5),
+    skating_slide=None,
 )
-"""2 s runs, at most two rungs per direction."""
+"""2 s runs, at most two rungs per direction; the slide per stance is not judged (a 1.5 s ramp
+has a few stances, most of them the start's)."""
 
 
 def test_the_held_out_models_are_none_of_a_robust_studys(tmp_path: Path) -> None:

@@ -40,6 +40,7 @@ from qwalk.evaluation.protocol import (
     SpeedCap,
     evaluate,
     scalarize,
+    versioned_config,
 )
 from qwalk.evaluation.push import (
     PUSH_COMMAND,
@@ -123,5 +124,6 @@ __all__ = [
     "score_stabilizer",
     "standing_picture",
     "tune_pid",
+    "versioned_config",
     "walk_sequence",
 ]

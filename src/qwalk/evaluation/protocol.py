@@ -50,6 +50,7 @@ __all__ = [
     "evaluate",
     "measure_run",
     "scalarize",
+    "versioned_config",
 ]
 
 DIRECTIONS: dict[str, tuple[float, float, float]] = {
@@ -70,10 +71,14 @@ SCALARIZATION_WEIGHTS: dict[str, float] = {
 
 PROTOCOLS = ("paper", "fast")
 
-PROTOCOL_VERSION = 3
+PROTOCOL_VERSION = 4
 """The version of how a trial is scored; it changes whenever the scoring of a trial changes (a
 rule of a run, a fall, a ladder), so that a study never mixes trials scored two ways. 3: runs
-that skate or overdrive a servo are falls, and the fast ladder ends runs by their verdict."""
+that skate or overdrive a servo are falls, and the fast ladder ends runs by their verdict. 4: a
+run whose feet slide more than :attr:`ProtocolConfig.skating_slide` per stance skates too."""
+
+_VERSION_CHANGES: dict[int, dict[str, object]] = {3: {"skating_slide": None}, 4: {}}
+"""What each version's default :class:`ProtocolConfig` changes from today's."""
 
 FAST_STRIDE = 4
 """Increments per coarse step of the fast ladder: about half the paper's runs on a good walk (a
@@ -142,6 +147,19 @@ class EvaluationResult:
             figures = best.plausibility if best else None
             data["plausibility"][name] = figures.to_dict() if figures else None
         return data
+
+
+def versioned_config(version: int, **changes: object) -> ProtocolConfig:
+    """The default :class:`ProtocolConfig` of protocol ``version`` with ``changes``: a baseline
+    recorded under an older version is re-checked under its own rules.
+
+    Raises:
+        ValueError: no such version.
+    """
+    if version not in _VERSION_CHANGES:
+        known = ", ".join(map(str, _VERSION_CHANGES))
+        raise ValueError(f"unknown protocol version {version}; known: {known}")
+    return ProtocolConfig(**{**_VERSION_CHANGES[version], **changes})  # type: ignore[arg-type]
 
 
 def scalarize(max_speeds: dict[str, float]) -> float:

@@ -15,6 +15,9 @@ MIN_JUDGED_SHARE = 0.05
 """A support phase is judged for skating only if it covers this share of the run's ticks [-]: a
 standing robot dropped onto the grass lands on one foot for a tick or two, fast, and that is not
 single support worth the name."""
+MIN_JUDGED_STANCES = 4
+"""A run's slide per stance is judged over this many stances or more: the standing test's two
+stances are the drop onto the grass, and a run ended within its first steps has no walk yet."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -147,6 +150,15 @@ class ProtocolConfig:
     short (a fifth of a fast walk's stance), so a stance average would barely see it: the
     committed Wolfgang walk of the old contact model slid 0.15 m/s in double support at 0.45 m/s
     with a stance slip of 0.04."""
+    skating_slide: float | None = 0.5
+    """A run whose mean slide per stance (:attr:`Plausibility.slide_per_stance`, over the ramp)
+    is above this does not count as walking either: reason "skating" [cm]. The slip limits judge
+    a mean speed, and a fifth of a fast stance in double support hides a landing foot that
+    skids: Wolfgang's protocol-3 ``best.yaml`` kept its slip under both limits at 0.36 m/s and
+    slid 1.8 cm per stance (``docs/slide17.md``). On this grass (Coulomb 0.5) most of a slide is
+    a lightly loaded foot dragged by the other leg while the weight moves across: the default gait
+    at 0.05 m/s slides 1.2 cm per stance, 0.1 cm with ten times the friction. None: not judged
+    (protocol 3). Judged only over :data:`MIN_JUDGED_STANCES` stances or more."""
     overdrive_ratio: float = 1.05
     """A run whose fastest leg joint exceeds this multiple of its rated (no-load) speed
     (:attr:`Plausibility.peak_speed_ratio`) scores as a fall, reason "overdriving": its servos
@@ -194,8 +206,9 @@ class ProtocolConfig:
         return "" if standing else self.overdriving(figures)
 
     def skating(self, figures: Plausibility, *, slip_margin: float = 1.0) -> str:
-        """Why feet that slip above ``slip_margin`` times a skating limit are skating ("" if
-        they are not); a support phase under :data:`MIN_JUDGED_SHARE` of the ticks is not judged."""
+        """Why feet that slip or slide above ``slip_margin`` times a skating limit are skating (""
+        if they are not); a support phase under :data:`MIN_JUDGED_SHARE` of the ticks is not
+        judged for slip, a run of fewer than :data:`MIN_JUDGED_STANCES` stances not for slide."""
         single_share = 1.0 - figures.double_share - figures.flight_share
         if (
             single_share >= MIN_JUDGED_SHARE
@@ -207,6 +220,15 @@ class ProtocolConfig:
             and figures.slip_double > slip_margin * self.skating_slip_double
         ):
             return _slip_reason("double", figures.slip_double, self.skating_slip_double)
+        if (
+            self.skating_slide is not None
+            and figures.stances >= MIN_JUDGED_STANCES
+            and figures.slide_per_stance > slip_margin * self.skating_slide
+        ):
+            return (
+                f"skating: slide {figures.slide_per_stance:.2f} cm per stance above "
+                f"{self.skating_slide:g} cm"
+            )
         return ""
 
     def overdriving(self, figures: Plausibility) -> str:

@@ -15,7 +15,14 @@ from pathlib import Path
 import yaml
 
 from qwalk.errors import QwalkError
-from qwalk.evaluation import DIRECTIONS, evaluate, scalarize
+from qwalk.evaluation import (
+    DIRECTIONS,
+    PROTOCOL_VERSION,
+    EvaluationResult,
+    evaluate,
+    scalarize,
+    versioned_config,
+)
 from qwalk.gait import WalkParams
 from qwalk.optimize.paper import TABLE2
 from qwalk.optimize.selection import select_best
@@ -27,7 +34,7 @@ from qwalk.optimize.study import (
     wall_seconds,
 )
 from qwalk.optimize.workers import run_to_budget
-from qwalk.robots import load_robot
+from qwalk.robots import list_robots, load_robot
 
 GUARD_RATIO = 0.9
 """A direction fails the guard below this fraction of its recorded speed."""
@@ -54,6 +61,10 @@ class Summary:
     scalarized: float
     note: str = ""
     """How best.yaml was made from the trial, where it is more than an export."""
+    protocol_version: int = 3
+    """The protocol version (:data:`~qwalk.evaluation.PROTOCOL_VERSION`) the speeds were scored
+    under; the guard re-checks them under the same rules. Summaries written before this field
+    were all of version 3."""
 
     @classmethod
     def from_yaml(cls, path: Path) -> Summary:
@@ -92,6 +103,7 @@ def write_baseline(robot_name: str, study_name: str, storage: str, out: Path) ->
         max_speeds={k: round(float(v), 4) for k, v in result.max_speeds.items()},
         best_commands={k: round(v, 4) for k, v in best_commands.items()},
         scalarized=round(result.scalarized, 4),
+        protocol_version=PROTOCOL_VERSION,
     )
     (out / "summary.yaml").write_text(yaml.safe_dump(asdict(summary), sort_keys=False))
     _write_pareto_csv(study, out / "pareto.csv", trial_scalarized)
@@ -184,11 +196,14 @@ def guard(folder: Path) -> list[GuardResult]:
     """Re-run the paper's protocol on the committed best.yaml and compare with the record.
 
     The full ladder costs well under a minute per robot, so the guard needs no shortcut; with
-    the same code it reproduces the record exactly (same seed, same numbers).
+    the same code it reproduces the record exactly (same seed, same numbers). A baseline is
+    re-checked under the protocol version it was recorded with (:func:`versioned_config`).
     """
     summary = Summary.from_yaml(folder / "summary.yaml")
     robot = load_robot(summary.robot)
-    result = evaluate(robot, WalkParams.from_yaml(folder / "best.yaml"), protocol="paper")
+    config = versioned_config(summary.protocol_version)
+    params = WalkParams.from_yaml(folder / "best.yaml")
+    result = evaluate(robot, params, protocol="paper", config=config)
     return [
         GuardResult(
             robot=summary.robot,
@@ -201,16 +216,20 @@ def guard(folder: Path) -> list[GuardResult]:
 
 
 def velocity_table(root: Path = STUDIES) -> str:
-    """Markdown: every robot with a best.yaml under the paper's protocol, beside Table 2."""
+    """Markdown: every robot with a best.yaml under the paper's protocol, beside Table 2, with
+    its plausibility figures and the protocol version it was scored under."""
     lines = [
         "| robot | team | height [m] | forward [m/s] | backward [m/s] | sideward [m/s] "
-        "| turn [rad/s] | f | trials |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| turn [rad/s] | f | trials | protocol | slip single / double [m/s] | slide [cm] "
+        "| peak / rated |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for folder in committed_baselines(root):
         summary = Summary.from_yaml(folder / "summary.yaml")
         robot = load_robot(summary.robot)
-        result = evaluate(robot, WalkParams.from_yaml(folder / "best.yaml"), protocol="paper")
+        config = versioned_config(summary.protocol_version)
+        params = WalkParams.from_yaml(folder / "best.yaml")
+        result = evaluate(robot, params, protocol="paper", config=config)
         paper = TABLE2.get(robot.name)
         cells = []
         for name in DIRECTIONS:
@@ -219,14 +238,48 @@ def velocity_table(root: Path = STUDIES) -> str:
         name = robot.name + (" ¹" if robot.name == "op3" else "")
         lines.append(
             f"| {name} | {robot.team} | {robot.height:.2f} | {' | '.join(cells)} "
-            f"| {scalarize(result.max_speeds):.2f} | {summary.trials_complete} |"
+            f"| {scalarize(result.max_speeds):.2f} | {summary.trials_complete} "
+            f"| {summary.protocol_version} | {_plausibility_cells(result)} |"
         )
+    lines += _missing_rows({line.split(" | ")[0].removeprefix("| ") for line in lines})
     lines += [
         "",
-        "Ours under the paper's protocol, the paper's Table 2 in brackets.",
+        "Ours under the paper's protocol, the paper's Table 2 in brackets. The last three columns "
+        "are the worst of the four directions' best runs. Protocol 3 did not judge the slide per "
+        "stance; protocol 4 scores a run that slides more than 0.5 cm per stance as a fall.",
         "¹ The paper's OP3 had 1000 N·m motors; the Menagerie OP3 here has realistic 5 N·m servos.",
     ]
     return "\n".join(lines)
+
+
+def _missing_rows(shown: set[str]) -> list[str]:
+    """A row for each robot of the paper's Table 2 without a baseline: the paper's speeds, and
+    why ours are missing."""
+    rows = []
+    built_in = set(list_robots())
+    for name, paper in TABLE2.items():
+        if name in shown or f"{name} ¹" in shown:
+            continue
+        why = "no baseline yet" if name in built_in else "no public model"
+        speeds = " | ".join(f"- ({speed:.2f})" for speed in paper.speeds().values())
+        rows.append(f"| {name} | {paper.team} | {paper.height:.2f} | {speeds} | {why} | | | | | |")
+    return rows
+
+
+def _plausibility_cells(result: EvaluationResult) -> str:
+    """The worst slip, slide and joint speed of the four directions' best runs, as table cells."""
+    figures = [
+        run.plausibility
+        for name in DIRECTIONS
+        if (run := result.best_run(name)) is not None and run.plausibility is not None
+    ]
+    if not figures:
+        return "- | - | -"
+    single = max(f.slip_single for f in figures)
+    double = max(f.slip_double for f in figures)
+    slide = max(f.slide_per_stance for f in figures)
+    peak = max(f.peak_speed_ratio for f in figures)
+    return f"{single:.3f} / {double:.3f} | {slide:.2f} | {peak:.2f}"
 
 
 SAMPLER_COMPARISON = (

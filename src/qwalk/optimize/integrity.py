@@ -53,10 +53,13 @@ ERROR_TYPE_ATTR = "error_type"
 """Trial user attribute: the qualified type of that exception (what "the same" compares)."""
 MIXED_ATTR = "mixed"
 """Study user attribute: the stamps of the runs that resumed it with ``--allow-mixed``."""
-COMPARED = ("protocol", "protocol_version", "model_hash", "robustness", "speed_cap")
+COMPARED = ("protocol", "protocol_version", "model_hash", "robustness", "speed_cap", "biases")
 """The stamp fields a resumed study must agree on; the qwalk version is only recorded."""
 NOMINAL = "nominal"
 """The ``robustness`` of a study scored on the nominal model alone (and of every study stamped
+before the field existed)."""
+FIXED_BIASES = "fixed"
+"""The ``biases`` of a study whose trials walk the robot's own biases (and of every study stamped
 before the field existed)."""
 NO_CAP = "none"
 """The ``speed_cap`` of a study whose ladders climb uncapped (and of every study stamped before
@@ -65,7 +68,7 @@ the field existed)."""
 
 class MixedStudyError(QwalkError):
     """A study would be resumed with another protocol, protocol version, robot model,
-    robustness or speed cap."""
+    robustness, speed cap or bias calibration."""
 
 
 class RepeatedFailureError(QwalkError):
@@ -86,6 +89,9 @@ class StudyStamp:
     speed_cap: str = NO_CAP
     """The protocol's speed cap as "VX VY WZ" (:class:`~qwalk.evaluation.SpeedCap`), or
     :data:`NO_CAP`."""
+    biases: str = FIXED_BIASES
+    """:data:`FIXED_BIASES`, or how each trial's biases were calibrated before it was scored,
+    e.g. "calibrated 2 x 6 s" (``StudyConfig.calibrate_biases``)."""
 
     @classmethod
     def of(
@@ -94,6 +100,7 @@ class StudyStamp:
         robot: Robot,
         robustness: str = NOMINAL,
         speed_cap: SpeedCap | None = None,
+        biases: str = FIXED_BIASES,
     ) -> StudyStamp:
         return cls(
             protocol=protocol,
@@ -102,14 +109,21 @@ class StudyStamp:
             qwalk_version=_qwalk_version(),
             robustness=robustness,
             speed_cap=NO_CAP if speed_cap is None else str(speed_cap),
+            biases=biases,
         )
 
     def differences(self, recorded: dict[str, object]) -> list[str]:
         """One phrase per compared field that ``recorded`` holds with another value (a stamped
-        study without ``robustness`` was nominal, one without ``speed_cap`` uncapped)."""
+        study without ``robustness`` was nominal, one without ``speed_cap`` uncapped, one
+        without ``biases`` walked fixed biases)."""
         ours = asdict(self)
         if "protocol_version" in recorded:
-            recorded = {"robustness": NOMINAL, "speed_cap": NO_CAP, **recorded}
+            recorded = {
+                "robustness": NOMINAL,
+                "speed_cap": NO_CAP,
+                "biases": FIXED_BIASES,
+                **recorded,
+            }
         return [
             f"{name.replace('_', ' ')} {_short(recorded[name])} (this run: {_short(ours[name])})"
             for name in COMPARED

@@ -98,6 +98,15 @@ TABLE2: dict[str, PaperRow] = {
             turn=2.01,
         ),
         PaperRow(
+            robot="karen",
+            team="MRL-HSL",
+            height=0.73,
+            forward=0.54,
+            backward=0.48,
+            sideward=0.18,
+            turn=3.10,
+        ),
+        PaperRow(
             robot="nao",
             team="Aldebaran",
             height=0.57,
@@ -108,4 +117,6 @@ TABLE2: dict[str, PaperRow] = {
         ),
     )
 }
-"""Table 2 of the paper, keyed by qwalk's robot names. The paper's OP3 had 1000 N·m motors."""
+"""Table 2 of the paper, keyed by qwalk's robot names (KAREN has no public model, so no built-in
+robot; Gankenkun, which the paper could not walk, is left out). The paper's OP3 had 1000 N·m
+motors."""

@@ -37,9 +37,11 @@ from qwalk.evaluation import (
     evaluate_robust,
     scalarize,
 )
+from qwalk.evaluation.calibrate import TRIAL_ROUNDS, TRIAL_SECONDS, calibrate_biases
 from qwalk.evaluation.robust import DEFAULT_QUANTILE
 from qwalk.gait import WalkParams
 from qwalk.optimize.integrity import (
+    FIXED_BIASES,
     NOMINAL,
     StudyStamp,
     check_stamp,
@@ -98,6 +100,13 @@ class StudyConfig:
     max_speed: SpeedCap | None = None
     """Cap of the protocol's ladders (``--max-speed``): the most robust gait at the speeds a team
     will use rather than the fastest (None: uncapped)."""
+    calibrate_biases: bool = True
+    """Fit each trial's ``x_bias``, ``y_bias`` and ``yaw_bias`` by stepping in place before it is
+    scored (:func:`~qwalk.evaluation.calibrate.calibrate_biases`, ``TRIAL_ROUNDS`` rounds of
+    ``TRIAL_SECONDS``), as a team calibrates its robot; False (``--fixed-biases``) walks the
+    robot's own. With fixed biases a gait that drifts back in place scores 0 forward however
+    well it walks: two Wolfgang recipes under protocol 4, seeded alike, found 72 walking trials
+    in 191 calibrated and none in 400 with fixed biases."""
 
     def __post_init__(self) -> None:
         if self.sampler not in SAMPLERS:
@@ -236,7 +245,13 @@ def create_study(config: StudyConfig, *, worker: int = 0) -> Study:
 def open_study(config: StudyConfig, robot: Robot) -> Study:
     """The study of a config, checked against (or stamped with) its protocol and robot model."""
     study = create_study(config)
-    stamp = StudyStamp.of(config.protocol, robot, robustness(config, robot), config.max_speed)
+    stamp = StudyStamp.of(
+        config.protocol,
+        robot,
+        robustness(config, robot),
+        config.max_speed,
+        biases_of(config),
+    )
     check_stamp(study, stamp, allow_mixed=config.allow_mixed)
     return study
 
@@ -254,6 +269,13 @@ def robustness(config: StudyConfig, robot: Robot) -> str:
     return f"{config.robust} models, {objective}, ranges {digest}"
 
 
+def biases_of(config: StudyConfig) -> str:
+    """How the study's trials get their biases (its stamp's ``biases``)."""
+    if not config.calibrate_biases:
+        return FIXED_BIASES
+    return f"calibrated {TRIAL_ROUNDS} x {TRIAL_SECONDS:g} s"
+
+
 def suggest_params(trial: optuna.Trial, robot: Robot) -> WalkParams:
     """Sample the robot's search space; every other parameter keeps the robot's default."""
     suggested = {
@@ -267,6 +289,8 @@ def make_objective(robot: Robot, config: StudyConfig) -> Callable[[optuna.Trial]
     def objective(trial: optuna.Trial) -> object:
         trial.set_user_attr(WORKER_ATTR, f"{socket.gethostname()}:{os.getpid()}")
         params = suggest_params(trial, robot)
+        if config.calibrate_biases:
+            params = _calibrated(trial, robot, params, config.seed)
         if config.max_speed is not None:
             cap = config.max_speed
             trial.set_user_attr(SPEED_CAP_ATTR, [cap.vx, cap.vy, cap.wz])
@@ -283,6 +307,15 @@ def make_objective(robot: Robot, config: StudyConfig) -> Callable[[optuna.Trial]
         return result.objectives if config.multi_objective else result.scalarized
 
     return objective
+
+
+def _calibrated(trial: optuna.Trial, robot: Robot, params: WalkParams, seed: int) -> WalkParams:
+    """``params`` with the biases its own walk in place asks for; the rounds are recorded."""
+    calibration = calibrate_biases(
+        robot, params, rounds=TRIAL_ROUNDS, seconds=TRIAL_SECONDS, seed=seed
+    )
+    trial.set_user_attr("calibration", calibration.to_dict())
+    return calibration.params
 
 
 def _robust_objectives(

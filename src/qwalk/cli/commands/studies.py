@@ -53,6 +53,12 @@ def register_optimize(commands: options.Commands) -> None:
         help="the quantile of --robust-objective quantile (default 0.25)",
     )
     options.add_max_speed(opt)
+    opt.add_argument(
+        "--fixed-biases",
+        action="store_true",
+        help="walk the robot's own x/y/yaw biases instead of fitting them per trial by "
+        "stepping in place",
+    )
     opt.add_argument("--recipe-multivariate", type=int, default=1000)
     opt.add_argument("--recipe-independent", type=int, default=500)
     opt.add_argument("--heartbeat-interval", type=float, default=10.0, help=argparse.SUPPRESS)
@@ -119,6 +125,7 @@ def _study_config(args: argparse.Namespace):  # type: ignore[no-untyped-def]
         robust_objective=args.robust_objective,
         robust_quantile=args.robust_quantile,
         max_speed=options.speed_cap(args),
+        calibrate_biases=not args.fixed_biases,
     )
 
 
