@@ -11,6 +11,7 @@ import pytest
 from _cli import one_line_error
 from _robots import HELD_GAIT
 from qwalk.cli.main import main
+from qwalk.cli.report import fall_label
 from qwalk.robots import list_robots, load_robot
 
 
@@ -198,3 +199,16 @@ def test_walk_with_the_stabilizer_on(capsys: pytest.CaptureFixture[str]) -> None
     argv = ["walk", "--seconds", "4", "--stabilizer-set", "pid.mode=orientation", "--json"]
     assert main(argv) == 0
     assert json.loads(capsys.readouterr().out)["fell"] is False
+
+
+def test_the_ladder_names_why_a_run_did_not_count() -> None:
+    reasons = (
+        "fell: trunk tilted beyond the fall angle",
+        "skating: slide 0.88 cm per stance above 0.5 cm",
+        "skating: double-support slip 0.061 m/s above 0.05 m/s",
+        "overdriving: leg joint at 1.12 x its rated speed, above 1.05",
+        "IK failed: sole error 0.061 m",
+        "diverged: MuJoCo instability warning",
+    )
+    labels = ["fall", "slide", "slip", "overdrive", "IK", "diverged"]
+    assert [fall_label(reason) for reason in reasons] == labels

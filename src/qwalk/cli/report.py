@@ -43,6 +43,15 @@ def plausibility_cells(run: RunRecord | None) -> tuple[str, ...]:
     )
 
 
+def fall_label(reason: str) -> str:
+    """One word for why a run did not count: "fall", "slide" or "slip" (skating), "overdrive",
+    "IK" or "diverged"."""
+    kind, _, detail = reason.partition(":")
+    if kind == "skating":
+        return "slide" if detail.strip().startswith("slide") else "slip"
+    return {"overdriving": "overdrive", "IK failed": "IK", "diverged": "diverged"}.get(kind, "fall")
+
+
 def evaluation_table(robot: Robot, result: EvaluationResult) -> Table:
     """Per direction: the highest speed, the runs tried, and the paper's Table 2 value."""
     paper = TABLE2.get(robot.name)
@@ -58,7 +67,8 @@ def evaluation_table(robot: Robot, result: EvaluationResult) -> Table:
     for name in DIRECTIONS:
         runs = [run for run in result.runs if run.direction == name]
         ladder = " ".join(
-            f"{run.commanded:.3g}→{'fall' if run.fell else f'{run.achieved:.3g}'}" for run in runs
+            f"{run.commanded:.3g}→{fall_label(run.reason) if run.fell else f'{run.achieved:.3g}'}"
+            for run in runs
         )
         paper_value = f"{paper.speeds()[name]:.2f}" if paper else "-"
         table.add_row(
@@ -70,7 +80,9 @@ def evaluation_table(robot: Robot, result: EvaluationResult) -> Table:
         )
     status = "standing" if result.standing else result.reason
     table.caption = (
-        f"{status}; {result.sim_seconds:.0f} s simulated in {result.wall_seconds:.1f} s wall"
+        f"{status}; {result.sim_seconds:.0f} s simulated in {result.wall_seconds:.1f} s wall; "
+        "a run that did not count: fall, slide or slip (skating), overdrive (a servo past its "
+        "rated speed), IK"
     )
     return table
 
