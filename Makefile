@@ -26,11 +26,13 @@ lint: $(STAMP)
 	$(BIN)/ruff format --check src tests examples
 
 # The main job on the embedded default (Wolfgang, SQLite in studies/): a short study seeded with
-# the hand-tuned walk, its best trial exported, and that parameter set run through the protocol.
+# the hand-tuned walk and the committed baseline, its best trial exported, and that parameter set
+# run through the protocol.
 demo: $(STAMP)
 	mkdir -p studies
 	$(BIN)/qwalk plot --robot wolfgang --cmd 0.2 0 0 --seconds 3 --out studies/demo_trajectory.png
-	$(BIN)/qwalk optimize --robot wolfgang --study wolfgang-demo --trials 30 --jobs 2 --enqueue default
+	$(BIN)/qwalk optimize --robot wolfgang --study wolfgang-demo --trials 30 --jobs 2 --enqueue default \
+		--enqueue studies/wolfgang/best.yaml
 	$(BIN)/qwalk export --robot wolfgang --study wolfgang-demo --out studies/demo_best.yaml
 	$(BIN)/qwalk evaluate --robot wolfgang --params studies/demo_best.yaml
 

@@ -15,7 +15,8 @@ from qwalk.gait import WalkParams
 from qwalk.geometry import to_heading
 from qwalk.robots import load_robot
 
-BEST = Path(__file__).parents[2] / "studies" / "wolfgang" / "best.yaml"
+BEST = Path(__file__).parents[1] / "data" / "wolfgang_sliding.yaml"
+"""Wolfgang's protocol-3 baseline (trial 1139): fast, and its feet slide 1.8 cm per stance."""
 
 
 @pytest.fixture(scope="module")
@@ -24,7 +25,7 @@ def wolfgang():
 
 
 def _walk(robot, config: StabilizerConfig, command, seconds: float):
-    """Walk Wolfgang's committed best.yaml at ``command``; yields (env, controller) each tick."""
+    """Walk Wolfgang's protocol-3 best.yaml at ``command``; yields (env, controller) each tick."""
     env = QuinticWalkEnv(robot)
     params = WalkParams.from_yaml(BEST)
     controller = WalkController(robot, params, control_dt=env.dt, stabilizer=config)
@@ -67,8 +68,8 @@ def _forward_speed(robot, config: StabilizerConfig, command, seconds: float = 16
 
 
 def test_the_correction_walks_out_a_constant_drift(wolfgang) -> None:
-    # best.yaml walks 0.166 m/s at a 0.1 m/s command with the stabilizer (its speed multiplier
-    # and the trunk's lean, which the optimizer never calibrated).
+    # The protocol-3 best.yaml walks 0.166 m/s at a 0.1 m/s command with the stabilizer (its
+    # speed multiplier and the trunk's lean, which the optimizer never calibrated).
     command = (0.1, 0.0, 0.0)
     defaults = StabilizerConfig.for_robot(wolfgang)
     drift = _forward_speed(wolfgang, defaults.replace({"velocity.active": False}), command)

@@ -16,6 +16,8 @@ from qwalk.robots import load_robot
 WOLFGANG = load_robot("wolfgang")
 ROBUST = Path(__file__).parents[2] / "studies" / "wolfgang" / "robust" / "best.yaml"
 """A gait that keeps the defaults' x_bias and steps back 0.068 m/s in place."""
+SLIDING = Path(__file__).parents[1] / "data" / "wolfgang_sliding.yaml"
+"""Wolfgang's protocol-3 baseline (trial 1139), which walks 1.9 times each bias step."""
 
 
 def _drift(params: WalkParams) -> tuple[float, float, float]:
@@ -49,9 +51,9 @@ def test_the_cli_writes_the_calibrated_set_and_refuses_no_rounds(
 
 
 def test_a_gait_that_walks_more_than_its_bias_settles_by_secant_steps() -> None:
-    # best.yaml walks 1.9 times each bias step: the planned step swings past zero, the third
-    # round's measured slope lands on it.
-    calibration = calibrate_biases(WOLFGANG, WalkParams.from_yaml(ROBUST.parents[1] / "best.yaml"))
+    # The protocol-3 best.yaml walks 1.9 times each bias step: the planned step swings past
+    # zero, the third round's measured slope lands on it.
+    calibration = calibrate_biases(WOLFGANG, WalkParams.from_yaml(SLIDING))
     first, second, third = (done.drift[0] for done in calibration.rounds)
     assert first < -0.04 and second > 0.03, "the planned step overshoots"
     assert abs(third) < 0.01

@@ -38,10 +38,12 @@ from qwalk.optimize import recorded_speeds
 from qwalk.robots import load_robot
 
 LIMITS = OmniLimits(forward=0.45, backward=0.36, sideward=0.15, turn=2.0)
-"""Wolfgang-like limits (its committed best.yaml, rounded)."""
+"""Wolfgang-like limits (its protocol-3 best.yaml, ``tests/data/wolfgang_sliding.yaml``)."""
 SEEDS = 2
 SECONDS = 4.0
-WOLFGANG_BEST = Path(__file__).parents[2] / "studies" / "wolfgang" / "best.yaml"
+WOLFGANG_BEST = Path(__file__).parents[1] / "data" / "wolfgang_sliding.yaml"
+COMMITTED = Path(__file__).parents[2] / "studies" / "wolfgang" / "best.yaml"
+"""The committed baseline, with the summary.yaml beside it."""
 
 
 def test_a_sequence_is_the_same_for_the_same_seed_and_stays_inside_the_limits() -> None:
@@ -104,20 +106,20 @@ def test_a_short_benchmark_reports_shares_in_0_1_and_repeats_its_numbers() -> No
 
 
 def test_a_committed_best_yaml_takes_its_limits_from_its_summary(tmp_path: Path) -> None:
-    summary = yaml.safe_load((WOLFGANG_BEST.parent / "summary.yaml").read_text())
-    assert recorded_speeds(WOLFGANG_BEST, "wolfgang") == summary["max_speeds"]
+    summary = yaml.safe_load((COMMITTED.parent / "summary.yaml").read_text())
+    assert recorded_speeds(COMMITTED, "wolfgang") == summary["max_speeds"]
     other = tmp_path / "walk.yaml"
-    other.write_text(WOLFGANG_BEST.read_text())
+    other.write_text(COMMITTED.read_text())
     assert recorded_speeds(other, "wolfgang") is None
     with pytest.raises(QwalkError, match="is wolfgang's walk, not op3's"):
-        recorded_speeds(WOLFGANG_BEST, "op3")
+        recorded_speeds(COMMITTED, "op3")
 
 
 def test_the_command_line_runs_a_short_benchmark(capsys: pytest.CaptureFixture[str]) -> None:
-    argv = ["bench", "--omni", "--params", str(WOLFGANG_BEST), "--seeds", "1", "--seconds", "3"]
+    argv = ["bench", "--omni", "--params", str(COMMITTED), "--seeds", "1", "--seconds", "3"]
     assert main([*argv, "--json"]) == 0
     figures = json.loads(capsys.readouterr().out)
-    summary = yaml.safe_load((WOLFGANG_BEST.parent / "summary.yaml").read_text())
+    summary = yaml.safe_load((COMMITTED.parent / "summary.yaml").read_text())
     assert figures["limits"] == summary["max_speeds"]
     assert figures["limits_source"].endswith("summary.yaml")
     assert set(figures["modes"]) == {"off", "on"}
@@ -129,7 +131,7 @@ def test_the_command_line_runs_a_short_benchmark(capsys: pytest.CaptureFixture[s
         (["--seeds", "0"], "seeds must be at least 1, got 0"),
         (["--seconds", "0"], "seconds must be positive, got 0.0"),
         (["--seconds", "-2"], "seconds must be positive, got -2.0"),
-        (["--robot", "op3", "--params", str(WOLFGANG_BEST)], "is wolfgang's walk, not op3's"),
+        (["--robot", "op3", "--params", str(COMMITTED)], "is wolfgang's walk, not op3's"),
         (["--params", "a.yaml", "--params", "b.yaml"], "bench --omni takes one --params, got 2"),
     ],
 )
@@ -140,7 +142,7 @@ def test_bad_input_is_one_line_exit_2(
 
 
 def test_params_outside_omni_are_refused(capsys: pytest.CaptureFixture[str]) -> None:
-    line = one_line_error(capsys, ["bench", "--params", str(WOLFGANG_BEST)])
+    line = one_line_error(capsys, ["bench", "--params", str(COMMITTED)])
     assert line.endswith("--params is for --omni or --transfer")
 
 
