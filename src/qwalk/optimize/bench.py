@@ -259,7 +259,9 @@ def _raw_physics_us(robot: Robot, ticks: int = 500) -> float:
 def bench_trial(robot: str = "wolfgang", trials: int = 20, seed: int = 0) -> dict:
     """Wall seconds per trial: ``trials`` mmotpe trials in one process, and one good trial.
 
-    The good trial is the robot's default parameter set under both protocols. Its fast trial is
+    The good trial is the robot's committed ``best.yaml`` under both protocols (its defaults
+    where it has no baseline: under protocol 4 Wolfgang's defaults slide and fall at the first
+    rung, so they are no longer a good trial). Its fast trial is
     split per control tick into the engine, the IK and the rest (the physics rollout, the fall
     checks and the resets between runs), against the bare ``mj_step`` cost of a tick. The
     projection of the 1500-trial recipe assumes :data:`RECIPE_WORKERS` workers at the measured
@@ -270,8 +272,10 @@ def bench_trial(robot: str = "wolfgang", trials: int = 20, seed: int = 0) -> dic
     from qwalk.robots import load_robot
 
     loaded = load_robot(robot)
+    committed = STUDIES / robot / "best.yaml"
+    params = WalkParams.from_yaml(committed) if committed.is_file() else loaded.default_params
     good = {
-        protocol: evaluate(loaded, loaded.default_params, protocol=protocol, seed=seed)
+        protocol: evaluate(loaded, params, protocol=protocol, seed=seed)
         for protocol in ("paper", "fast")
     }
     raw_physics_us = _raw_physics_us(loaded)
