@@ -31,9 +31,10 @@ __all__ = ["TRIAL_ROUNDS", "TRIAL_SECONDS", "Calibration", "CalibrationRound", "
 
 BIASES = ("x_bias", "y_bias", "yaw_bias")
 TRIAL_ROUNDS, TRIAL_SECONDS = 2, 6.0
-"""The calibration of a study's trial (``qwalk optimize --calibrate-biases``): two 6 s rounds,
-0.34 s of wall time on Wolfgang. They leave Wolfgang's robust walk drifting -0.003 m/s from
--0.063 at the robot's biases, the default gait -0.005 from -0.022 (three rounds: -0.002, -0.003)."""
+"""The calibration of a study's trial (``qwalk optimize``, unless ``--fixed-biases``): two 6 s
+rounds, 0.34 s of wall time on Wolfgang. They leave Wolfgang's robust walk drifting -0.003 m/s
+from -0.063 at the robot's biases, the default gait -0.005 from -0.022 (three rounds: -0.002,
+-0.003)."""
 SLOPE_TRUST = (0.25, 4.0)
 """A measured drift-per-bias slope is used within these factors of the planned one [-]."""
 
@@ -107,7 +108,8 @@ def calibrate_biases(
 def _slopes(done: list[CalibrationRound], planned: tuple[float, float, float]) -> tuple[float, ...]:
     """Drift per unit of bias, per axis: what the last two rounds measured (a secant step), where
     it lies within :data:`SLOPE_TRUST` of the ``planned`` one; else the planned one. The planned
-    slope assumes every step walks its bias in full; Wolfgang's best.yaml walks 1.9 times it, so
+    slope assumes every step walks its bias in full; Wolfgang's protocol-3 best.yaml
+    (``tests/data/wolfgang_sliding.yaml``) walks 1.9 times it, so
     plain steps swing past zero (-0.053, +0.045, -0.039 m/s) where secant steps settle."""
     if len(done) < 2:
         return planned

@@ -34,7 +34,7 @@ from qwalk.optimize.study import (
     wall_seconds,
 )
 from qwalk.optimize.workers import run_to_budget
-from qwalk.robots import list_robots, load_robot
+from qwalk.robots import Robot, list_robots, load_robot
 
 GUARD_RATIO = 0.9
 """A direction fails the guard below this fraction of its recorded speed."""
@@ -199,11 +199,7 @@ def guard(folder: Path) -> list[GuardResult]:
     the same code it reproduces the record exactly (same seed, same numbers). A baseline is
     re-checked under the protocol version it was recorded with (:func:`versioned_config`).
     """
-    summary = Summary.from_yaml(folder / "summary.yaml")
-    robot = load_robot(summary.robot)
-    config = versioned_config(summary.protocol_version)
-    params = WalkParams.from_yaml(folder / "best.yaml")
-    result = evaluate(robot, params, protocol="paper", config=config)
+    summary, _, result = _rescored(folder)
     return [
         GuardResult(
             robot=summary.robot,
@@ -215,6 +211,16 @@ def guard(folder: Path) -> list[GuardResult]:
     ]
 
 
+def _rescored(folder: Path) -> tuple[Summary, Robot, EvaluationResult]:
+    """A committed baseline's summary, robot, and its best.yaml under the paper's protocol of the
+    version the summary records."""
+    summary = Summary.from_yaml(folder / "summary.yaml")
+    robot = load_robot(summary.robot)
+    config = versioned_config(summary.protocol_version)
+    params = WalkParams.from_yaml(folder / "best.yaml")
+    return summary, robot, evaluate(robot, params, protocol="paper", config=config)
+
+
 def velocity_table(root: Path = STUDIES) -> str:
     """Markdown: every robot with a best.yaml under the paper's protocol, beside Table 2, with
     its plausibility figures and the protocol version it was scored under."""
@@ -224,12 +230,10 @@ def velocity_table(root: Path = STUDIES) -> str:
         "| peak / rated |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
+    shown = set()
     for folder in committed_baselines(root):
-        summary = Summary.from_yaml(folder / "summary.yaml")
-        robot = load_robot(summary.robot)
-        config = versioned_config(summary.protocol_version)
-        params = WalkParams.from_yaml(folder / "best.yaml")
-        result = evaluate(robot, params, protocol="paper", config=config)
+        summary, robot, result = _rescored(folder)
+        shown.add(robot.name)
         paper = TABLE2.get(robot.name)
         cells = []
         for name in DIRECTIONS:
@@ -241,7 +245,7 @@ def velocity_table(root: Path = STUDIES) -> str:
             f"| {scalarize(result.max_speeds):.2f} | {summary.trials_complete} "
             f"| {summary.protocol_version} | {_plausibility_cells(result)} |"
         )
-    lines += _missing_rows({line.split(" | ")[0].removeprefix("| ") for line in lines})
+    lines += _missing_rows(shown)
     lines += [
         "",
         "Ours under the paper's protocol, the paper's Table 2 in brackets. The last three columns "
@@ -253,12 +257,12 @@ def velocity_table(root: Path = STUDIES) -> str:
 
 
 def _missing_rows(shown: set[str]) -> list[str]:
-    """A row for each robot of the paper's Table 2 without a baseline: the paper's speeds, and
-    why ours are missing."""
+    """A row for each robot of the paper's Table 2 not in ``shown`` (the robots with a
+    baseline): the paper's speeds, and why ours are missing."""
     rows = []
     built_in = set(list_robots())
     for name, paper in TABLE2.items():
-        if name in shown or f"{name} ¹" in shown:
+        if name in shown:
             continue
         why = "no baseline yet" if name in built_in else "no public model"
         speeds = " | ".join(f"- ({speed:.2f})" for speed in paper.speeds().values())
