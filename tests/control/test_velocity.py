@@ -9,9 +9,10 @@ import numpy as np
 import pytest
 
 from qwalk.control import StabilizerConfig, VelocityConfig, WalkController
+from qwalk.control.velocity import feet_command
 from qwalk.envs import QuinticWalkEnv
 from qwalk.errors import ParameterError
-from qwalk.gait import WalkParams
+from qwalk.gait import WalkEngine, WalkParams
 from qwalk.geometry import to_heading
 from qwalk.robots import load_robot
 
@@ -82,3 +83,43 @@ def test_a_bad_velocity_setting_names_its_key() -> None:
     with pytest.raises(ParameterError, match="gain"):
         StabilizerConfig().replace({"velocity.gain": 1.5})
     assert not VelocityConfig().active
+
+
+HELD = Path(__file__).parents[1] / "data" / "wolfgang_held.yaml"
+"""A protocol-4 Wolfgang gait (pilot trial 165): its trunk sits 2.9 cm behind the feet's pivot."""
+
+
+def _planned_velocity(params: WalkParams, sent: tuple[float, float, float]) -> np.ndarray:
+    """The trunk's mean (vx, vy) in its own heading frame as the engine plans it (no physics)
+    under the command ``sent``, from 3 s to 11 s of a walk at 125 Hz."""
+    engine, dt = WalkEngine(params), 0.008
+    poses = []
+    for _ in range(round(11.0 / dt)):
+        engine.update(dt, sent)
+        poses.append(engine.odometry)
+    xs = np.array(poses)[round(3.0 / dt) :]
+    yaw = np.unwrap(xs[:, 2])
+    steps = [
+        to_heading(x1 - x0, y1 - y0, 0.5 * (a0 + a1))
+        for (x0, y0, _), (x1, y1, _), a0, a1 in zip(xs[:-1], xs[1:], yaw[:-1], yaw[1:], strict=True)
+    ]
+    return np.sum(steps, axis=0) / (len(steps) * dt)
+
+
+@pytest.mark.parametrize("command", [(0.15, 0.0, 0.8), (0.0, 0.1, 0.8), (0.1, -0.05, -0.6)])
+def test_the_turn_feedforward_walks_the_trunk_sideways_as_commanded(command) -> None:
+    params = WalkParams.from_yaml(HELD)
+    plain = _planned_velocity(params, command)
+    fed = _planned_velocity(params, feet_command(command, params))
+    # The plain command drifts the trunk sideways by the turn about the pivot ahead of it.
+    assert abs(plain[1] - command[1]) > 0.02
+    assert abs(fed[1] - command[1]) < 0.006
+    # Forward the same, to the gait's x_bias creep (about 1 cm/s either way).
+    assert abs(fed[0] - plain[0]) < 0.011
+
+
+def test_the_turn_feedforward_leaves_a_command_that_does_not_turn_alone() -> None:
+    params = WalkParams.from_yaml(HELD)
+    for command in [(0.2, 0.0, 0.0), (0.0, -0.1, 0.0), (0.1, 0.05, 0.0)]:
+        assert feet_command(command, params) == command
+    assert feet_command((0.0, 0.0, 1.0), params)[2] == 1.0

@@ -22,7 +22,6 @@ from qwalk.evaluation import (
     OmniReport,
     command_sequence,
     omni_benchmark,
-    run_walk,
     walk_sequence,
 )
 from qwalk.evaluation.omni import (
@@ -34,6 +33,7 @@ from qwalk.evaluation.omni import (
     SegmentResult,
     SequenceResult,
 )
+from qwalk.evaluation.search import WalkTrial
 from qwalk.optimize import recorded_speeds
 from qwalk.robots import load_robot
 
@@ -71,21 +71,34 @@ def test_a_zero_limit_keeps_its_axis_at_zero_and_bad_limits_are_refused() -> Non
         command_sequence(LIMITS, 0.0, seed=0)
 
 
-def test_a_constant_command_tracks_as_a_plain_walk_of_it_measures() -> None:
+def test_a_constant_command_tracks_over_the_whole_walk_cycles_after_settling() -> None:
     robot = load_robot("wolfgang")
     command = (0.2, 0.0, 0.0)
     segment = CommandSegment(start=0.0, duration=SECONDS, command=command)
-    walked = walk_sequence(QuinticWalkEnv(robot), robot, robot.default_params, [segment], seed=1)
+    env = QuinticWalkEnv(robot)
+    walked = walk_sequence(env, robot, robot.default_params, [segment], seed=1)
     assert not walked.fell
     (result,) = walked.segments
     assert result.achieved is not None
-    # The plain walk's mean forward speed after the same settling time, from its displacements.
-    whole = run_walk(robot, None, command, SECONDS, seed=1)
-    settling = run_walk(robot, None, command, SETTLE_SECONDS, seed=1)
-    plain = (whole.displacement[0] - settling.displacement[0]) / (SECONDS - SETTLE_SECONDS)
-    assert result.achieved[0] == pytest.approx(plain, abs=0.005)
+    # The same walk tick by tick: the trunk's world x at the starts of left support (the cycle
+    # boundaries) after the settling time, first to last.
+    trial = WalkTrial(
+        env=env, robot=robot, params=robot.default_params, stabilizer=None, seed=1, command=command
+    )
+    controller, obs = trial.start()
+    x, starts, left = [float(env.base_pos[0])], [], True
+    for tick in range(round(SECONDS / env.dt)):
+        obs, _ = trial.step(controller, obs)
+        x.append(float(env.base_pos[0]))
+        now = controller.engine.output.left_support
+        if now and not left and tick >= round(SETTLE_SECONDS / env.dt):
+            starts.append(tick)  # x[tick] is the position before this tick
+        left = now
+    assert len(starts) >= 3
+    plain = (x[starts[-1]] - x[starts[0]]) / ((starts[-1] - starts[0]) * env.dt)
+    assert result.achieved[0] == pytest.approx(plain, abs=0.002)
     assert result.error is not None
-    assert result.error[0] == pytest.approx(plain - command[0], abs=0.005)
+    assert result.error[0] == pytest.approx(plain - command[0], abs=0.002)
 
 
 def test_a_short_benchmark_reports_shares_in_0_1_and_repeats_its_numbers() -> None:

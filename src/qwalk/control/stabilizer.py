@@ -27,7 +27,9 @@ The open-loop engine (:mod:`qwalk.gait.engine`) knows nothing of the robot's sta
 - **Velocity correction.** The velocity walked over the last whole step, from leg odometry
   (the measured joint angles and the IMU at each support change), is integrated against the
   command into a correction added to every command (:class:`VelocityConfig`), so that a gait's
-  drift and speed scale are walked out. The reference has no such part.
+  drift and speed scale are walked out; and a command that turns while it walks is sent to the
+  feet as the one that walks the trunk at it (:func:`~qwalk.control.velocity.feet_command`).
+  The reference has no such part.
 - **Stability stop.** Too much roll, pitch or angular velocity requests a pause
   (:meth:`qwalk.gait.engine.WalkEngine.request_pause`): the walk stands in double support at the end
   of the step until ``pause_duration`` after the last request and then walks on. qwalk's PAUSED
@@ -209,7 +211,7 @@ class Stabilizer:
         self._last_state = state
         self._last_time = output.half_step_time
         self.phase_reset.update(engine, output, observation, dt, action)
-        self.velocity.update(output, observation, dt)
+        self.velocity.update(output, observation, dt, engine.params)
         measured = fused_from_quat(observation["imu_quat"])
         self.stability_stop.update(engine, output, observation)
         support_to_trunk = pose_frame(*output.trunk_xyzrpy)

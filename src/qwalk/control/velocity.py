@@ -17,11 +17,11 @@ from qwalk.geometry import matrix_from_quat, to_heading, yaws
 if TYPE_CHECKING:
     from collections.abc import Mapping
 
-    from qwalk.gait import WalkOutput
+    from qwalk.gait import WalkOutput, WalkParams
     from qwalk.kinematics import LegIK
     from qwalk.robots import Robot
 
-__all__ = ["Landing", "LegOdometry", "VelocityConfig", "VelocityCorrection"]
+__all__ = ["Landing", "LegOdometry", "VelocityConfig", "VelocityCorrection", "feet_command"]
 
 Command = tuple[float, float, float]
 
@@ -51,6 +51,10 @@ class VelocityConfig:
 
     Attributes:
         active: correct the command. Default off.
+        turn_feedforward: send the feet the command that walks the trunk at the one given while
+            turning (:func:`feet_command`), with or without ``active``. Default on: it changes
+            only commands that turn and move at once, which the open loop's four directions
+            never send.
         gain: share of the measured error added to the correction at each half step [0, 1].
             Default 0.3: the error is measured over the last two half steps and the new
             correction reaches the engine at the next one, so the loop's delay is about three
@@ -61,6 +65,7 @@ class VelocityConfig:
     """
 
     active: bool = False
+    turn_feedforward: bool = True
     gain: float = 0.3
     max_x: float = 0.1
     max_y: float = 0.1
@@ -68,9 +73,32 @@ class VelocityConfig:
 
     def __post_init__(self) -> None:
         check_flag(self, "active")
+        check_flag(self, "turn_feedforward")
         check_number(self, "gain", lo=0.0, hi=1.0)
         for name in ("max_x", "max_y", "max_yaw"):
             check_number(self, name, lo=0.0)
+
+
+def feet_command(cmd: Command, params: WalkParams) -> Command:
+    """The command whose footsteps walk the trunk at ``cmd`` (vx, vy in the trunk's heading frame).
+
+    The engine turns its footsteps about the feet's midpoint and lays each one along the support
+    foot's heading at the start of the half step. So a trunk that sits ``trunk_x_offset`` ahead of
+    that pivot moves sideways by ``wz·offset`` when it turns, and a step that turns by ``yaw``
+    goes ``yaw/2`` off the trunk's mean heading over it. Both, measured on Wolfgang's
+    ``best.yaml`` (``bench --omni``, stabilizer on): the lateral error was ``-0.054·wz`` and
+    ``-0.16·vx·wz`` (``trunk_x_offset`` -0.042 m, half a step's turn ``0.14 s·wz``). This undoes
+    them: the feet go ``wz·offset`` further sideways, turned ahead by half a step's turn. A command
+    that does not turn is returned as it is.
+    """
+    vx, vy, wz = cmd
+    if wz == 0.0:
+        return cmd
+    step_yaw = wz * (0.5 / params.freq) * params.yaw_speed_multiplier
+    offset = params.trunk_x_offset + params.trunk_x_offset_p_coef_turn * abs(step_yaw)
+    vy -= wz * offset
+    c, s = math.cos(0.5 * step_yaw), math.sin(0.5 * step_yaw)
+    return c * vx - s * vy, s * vx + c * vy, wz
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -146,6 +174,7 @@ class VelocityCorrection:
         self._support: bool | None = None
         self._single = False
         self._time = 0.0
+        self._params: WalkParams | None = None
 
     @property
     def landings(self) -> tuple[Landing, ...]:
@@ -153,15 +182,26 @@ class VelocityCorrection:
         return tuple(self._landings)
 
     def correct(self, cmd: Command) -> Command:
-        """``cmd`` plus :attr:`correction` (``cmd`` itself when the correction is off)."""
+        """The feet's command for ``cmd`` (:func:`feet_command`, if ``turn_feedforward``) plus
+        :attr:`correction` (if ``active``), under the parameters of the last :meth:`update`."""
+        if self.config.turn_feedforward and self._params is not None:
+            cmd = feet_command(cmd, self._params)
         if not self.config.active:
             return cmd
         vx, vy, wz = (c + k for c, k in zip(cmd, self.correction, strict=True))
         return vx, vy, wz
 
-    def update(self, output: WalkOutput, observation: Mapping[str, np.ndarray], dt: float) -> None:
-        """After this tick's engine update: where single support begins, record the lift-off
-        and, once a whole step was walked under one command, integrate its velocity error."""
+    def update(
+        self,
+        output: WalkOutput,
+        observation: Mapping[str, np.ndarray],
+        dt: float,
+        params: WalkParams,
+    ) -> None:
+        """After this tick's engine update (under ``params``): where single support begins,
+        record the lift-off and, once a whole step was walked under one command, integrate its
+        velocity error."""
+        self._params = params
         self._time += dt
         support, self._support = self._support, output.left_support
         single, was_single = not output.double_support, self._single
@@ -194,10 +234,12 @@ class VelocityCorrection:
             return
         cfg = self.config
         bounds = (cfg.max_x, cfg.max_y, cfg.max_yaw)
+        # The odometry chains the feet, so they are measured against the feet's command.
+        target = middle.command
+        if cfg.turn_feedforward and self._params is not None:
+            target = feet_command(target, self._params)
         x, y, yaw = (
             max(-bound, min(bound, k + cfg.gain * (c - v)))
-            for k, c, v, bound in zip(
-                self.correction, middle.command, self.measured, bounds, strict=True
-            )
+            for k, c, v, bound in zip(self.correction, target, self.measured, bounds, strict=True)
         )
         self.correction = (x, y, yaw)

@@ -19,15 +19,18 @@ ticked once per control step (:class:`~qwalk.evaluation.search.WalkTrial`, what 
 walks), without a stabilizer ("off", the paper's open loop) and with one ("on"). A fall ends it.
 
 Tracking. The achieved velocity of a command segment is the mean of the trunk's velocity in its
-own heading frame over the segment after its first :data:`SETTLE_SECONDS` (the transient of the
-change, and of the first segment's start from standing): each tick's displacement rotated by the
-tick's mean yaw, and the unwrapped yaw change, summed over the ticks measured and divided by their
-time. A segment is scored if at least :data:`SETTLE_SECONDS` of it was measured (the last, cut by
-the sequence's end, may be shorter) and the robot did not fall in it; the scored segments of a
-sequence that fell later count. The errors are ``achieved - commanded`` per scored segment; the
-report gives their RMS per axis (vx, vy [m/s], wz [rad/s]), each segment weighing the same, and
-two relative figures: the RMS of the planar error vector over the RMS commanded planar speed, and
-the RMS turn error over the RMS commanded turn rate.
+own heading frame over the whole walk cycles (start of left support to the next) that begin at
+least :data:`SETTLE_SECONDS` after the change (the transient of the change, and of the first
+segment's start from standing) and end inside the segment: each tick's displacement rotated by the
+tick's mean yaw, and the unwrapped yaw change, summed over those ticks and divided by their time.
+Whole cycles, because the trunk's sway and the one-sided lateral steps cancel only over a cycle:
+over a 1-3 s window cut anywhere, a steady walk's lateral velocity scattered by 0.011-0.018 m/s
+(Wolfgang, OP3), the size of the error being measured. A segment is scored if it holds a whole
+cycle so and the robot did not fall in it; the scored segments of a sequence that fell later
+count. The errors are ``achieved - commanded`` per scored segment; the report gives their RMS per
+axis (vx, vy [m/s], wz [rad/s]), each segment weighing the same, and two relative figures: the RMS
+of the planar error vector over the RMS commanded planar speed, and the RMS turn error over the
+RMS commanded turn rate.
 """
 
 from __future__ import annotations
@@ -72,8 +75,8 @@ OMNI_MARGIN = 0.8
 SEGMENT_SECONDS = (2.0, 4.0)
 """Range of the seeded duration of one command [s]."""
 SETTLE_SECONDS = 1.0
-"""Time after a command change left out of its achieved velocity [s], and the least time measured
-for a segment to be scored: about two steps, so that the trunk's sway within a step averages out."""
+"""Time after a command change before the first walk cycle its achieved velocity is measured over
+[s]: about two steps, the transient of the change."""
 GOAL_SURVIVAL = 0.9
 """Issue 15's goal: share of the sequences walked without a fall with the stabilizer on."""
 GOAL_RELATIVE_ERROR = 0.25
@@ -232,40 +235,59 @@ def walk_sequence(
                 done.append(SegmentResult(segment=segment, achieved=None))
                 fell_at = (tick + 1) * env.dt
                 return SequenceResult(seed=seed, segments=tuple(done), fell=True, sim_time=fell_at)
-            meter.tick(measure=tick >= settle)
+            meter.tick(measure=tick >= settle, left_support=controller.engine.output.left_support)
         done.append(SegmentResult(segment=segment, achieved=meter.velocity()))
     return SequenceResult(seed=seed, segments=tuple(done), fell=False, sim_time=segments[-1].end)
 
 
 class _Meter:
-    """The mean velocity of the trunk in its own heading frame over the ticks measured."""
+    """The mean velocity of the trunk in its own heading frame over the whole walk cycles measured.
+
+    A cycle runs from one start of left support to the next (two half steps). Only whole cycles
+    count: the trunk's lateral sway and the one-sided lateral steps (a sideways command moves a foot
+    outwards only every second half step) cancel over a cycle, but over a part of one they leave up
+    to half a step's sway in the mean, which over a 1-3 s window is an error of the size of the
+    commands themselves.
+    """
 
     def __init__(self, env: QuinticWalkEnv) -> None:
         self.env = env
         self._pos, self._yaw = env.base_pos[:2], float(env.base_rpy[2])
+        self._left_support = True
         self.restart()
 
     def restart(self) -> None:
         self._sum = np.zeros(3)
-        self._ticks = 0
+        self._open = np.zeros(3)
+        self._ticks = self._open_ticks = 0
+        self._measuring = False
 
-    def tick(self, *, measure: bool) -> None:
-        """After a tick: add its displacement if ``measure``; always move the reference pose."""
+    def tick(self, *, measure: bool, left_support: bool) -> None:
+        """After a tick: add its displacement to the open cycle if ``measure``, close the cycle when
+        left support starts (``left_support``, the engine's after the tick); always move the
+        reference pose."""
         pos, yaw = self.env.base_pos[:2], float(self.env.base_rpy[2])
-        if measure:
+        cycle_start = left_support and not self._left_support
+        self._left_support = left_support
+        if cycle_start and self._measuring:
+            self._sum += self._open
+            self._ticks += self._open_ticks
+        if cycle_start:
+            self._open[:] = 0.0
+            self._open_ticks = 0
+            self._measuring = measure
+        if self._measuring and measure:
             turn = math.remainder(yaw - self._yaw, 2.0 * math.pi)
             dx, dy = pos - self._pos
-            self._sum += (*to_heading(dx, dy, self._yaw + 0.5 * turn), turn)
-            self._ticks += 1
+            self._open += (*to_heading(dx, dy, self._yaw + 0.5 * turn), turn)
+            self._open_ticks += 1
         self._pos, self._yaw = pos, yaw
 
     def velocity(self) -> tuple[float, float, float] | None:
-        """(vx, vy, wz) over the ticks measured since :meth:`restart`; None below
-        :data:`SETTLE_SECONDS` of them."""
-        seconds = self._ticks * self.env.dt
-        if seconds < SETTLE_SECONDS - 0.5 * self.env.dt:
+        """(vx, vy, wz) over the whole cycles measured since :meth:`restart`; None before one."""
+        if self._ticks == 0:
             return None
-        vx, vy, wz = (float(v) for v in self._sum / seconds)
+        vx, vy, wz = (float(v) for v in self._sum / (self._ticks * self.env.dt))
         return vx, vy, wz
 
 
