@@ -53,8 +53,8 @@ class VelocityConfig:
         active: correct the command. Default off.
         turn_feedforward: send the feet the command that walks the trunk at the one given while
             turning (:func:`feet_command`), with or without ``active``. Default on: it changes
-            only commands that turn and move at once, which the open loop's four directions
-            never send.
+            only commands that turn (a turn in place gets the small sidestep that keeps the
+            trunk on the spot), and only in stabilized walks.
         gain: share of the measured error added to the correction at each half step [0, 1].
             Default 0.3: the error is measured over the last two half steps and the new
             correction reaches the engine at the next one, so the loop's delay is about three
