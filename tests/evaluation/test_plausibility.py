@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import mujoco
 import numpy as np
@@ -12,8 +13,11 @@ from _robots import opt_2022_gait
 from qwalk.control import StabilizerConfig
 from qwalk.evaluation import (
     PROTOCOL_VERSION,
+    REASON_KINDS,
+    Plausibility,
     ProtocolConfig,
     plausibility,
+    reason_kind,
     run_walk,
     versioned_config,
 )
@@ -229,3 +233,30 @@ def test_a_walk_beyond_its_servos_rated_speed_is_overdriving() -> None:
     assert record.plausibility is not None
     assert 0.5 < record.plausibility.peak_speed_ratio < ProtocolConfig().overdrive_ratio
     assert record.fell and record.reason.startswith("overdriving")
+
+
+def test_each_verdict_the_protocol_writes_has_its_kind() -> None:
+    config = ProtocolConfig()
+    calm = Plausibility(
+        slip_stance=0.0,
+        slip_single=0.0,
+        slip_double=0.0,
+        slide_per_stance=0.0,
+        stances=MIN_JUDGED_STANCES,
+        over_speed_share=0.0,
+        peak_speed_ratio=0.5,
+        torque_limit_share=0.0,
+        flight_share=0.0,
+        double_share=0.3,
+        seconds=10.0,
+    )
+    cases = {
+        "slip": replace(calm, slip_double=2 * config.skating_slip_double),
+        "slide": replace(calm, slide_per_stance=2 * config.skating_slide),
+        "overdrive": replace(calm, peak_speed_ratio=2 * config.overdrive_ratio),
+    }
+    assert reason_kind(config.verdict(calm)) == ""
+    for kind, figures in cases.items():
+        assert reason_kind(config.verdict(figures)) == kind
+    assert reason_kind("fell: trunk tilted beyond the fall angle") == "fell"
+    assert set(REASON_KINDS) >= {*cases, "fell", "IK", "diverged"}

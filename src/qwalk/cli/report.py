@@ -10,7 +10,14 @@ from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
-from qwalk.evaluation import DIRECTIONS, EvaluationResult, OmniReport, RobustResult, RunRecord
+from qwalk.evaluation import (
+    DIRECTIONS,
+    EvaluationResult,
+    OmniReport,
+    RobustResult,
+    RunRecord,
+    reason_kind,
+)
 from qwalk.optimize import TABLE2, StudyConfig
 from qwalk.optimize import Progress as StudyProgress
 from qwalk.optimize.transfer import TransferResult
@@ -46,10 +53,8 @@ def plausibility_cells(run: RunRecord | None) -> tuple[str, ...]:
 def fall_label(reason: str) -> str:
     """One word for why a run did not count: "fall", "slide" or "slip" (skating), "overdrive",
     "IK" or "diverged"."""
-    kind, _, detail = reason.partition(":")
-    if kind == "skating":
-        return "slide" if detail.strip().startswith("slide") else "slip"
-    return {"overdriving": "overdrive", "IK failed": "IK", "diverged": "diverged"}.get(kind, "fall")
+    kind = reason_kind(reason)
+    return "fall" if kind in ("", "fell") else kind
 
 
 def evaluation_table(robot: Robot, result: EvaluationResult) -> Table:

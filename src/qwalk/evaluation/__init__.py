@@ -42,6 +42,7 @@ from qwalk.evaluation.protocol import (
     scalarize,
     versioned_config,
 )
+from qwalk.evaluation.protocol_config import REASON_KINDS, reason_kind
 from qwalk.evaluation.push import (
     PUSH_COMMAND,
     PUSH_DIRECTIONS,
@@ -89,6 +90,7 @@ __all__ = [
     "PUSH_COMMAND",
     "PUSH_DIRECTIONS",
     "PUSH_DURATION",
+    "REASON_KINDS",
     "ROBUST_OBJECTIVES",
     "STABILIZER_SPACE",
     "DirectionStats",
@@ -117,6 +119,7 @@ __all__ = [
     "push_curve_table",
     "push_survived",
     "push_table",
+    "reason_kind",
     "rough_ground_benchmark",
     "rough_ground_table",
     "run_walk",

@@ -241,5 +241,25 @@ class ProtocolConfig:
         )
 
 
+REASON_KINDS = ("fell", "slip", "slide", "overdrive", "IK", "diverged")
+"""What can end a run short of walking, as :func:`reason_kind` names it."""
+
+
+def reason_kind(reason: str) -> str:
+    """The kind of a run's end (one of :data:`REASON_KINDS`) from its stored reason; "" for none.
+
+    A reason is "kind: detail": the fall rule's "fell: ...", :meth:`ProtocolConfig.skating`'s
+    "skating: ..." (slip or slide by its detail), :meth:`ProtocolConfig.overdriving`'s
+    "overdriving: ...", and the runner's "IK failed: ..." and "diverged: ...". Anything else
+    that ended a run is a fall.
+    """
+    if not reason:
+        return ""
+    head, _, detail = reason.partition(":")
+    if head == "skating":
+        return "slide" if detail.strip().startswith("slide") else "slip"
+    return {"overdriving": "overdrive", "IK failed": "IK", "diverged": "diverged"}.get(head, "fell")
+
+
 def _slip_reason(support: str, slip: float, limit: float) -> str:
     return f"skating: {support}-support slip {slip:.3f} m/s above {limit:g} m/s"

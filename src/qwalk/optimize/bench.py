@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from qwalk.errors import QwalkError
-from qwalk.evaluation import DIRECTIONS
+from qwalk.evaluation import DIRECTIONS, REASON_KINDS, reason_kind
 from qwalk.gait import WalkEngine, WalkParams
 from qwalk.optimize.agreement import fast_against_paper
 from qwalk.optimize.baseline import STUDIES, Summary
@@ -311,14 +311,15 @@ def bench_trial(robot: str = "wolfgang", trials: int = 20, seed: int = 0) -> dic
     }
 
 
-RUN_KINDS = ("standing", "walked", "fell", "skating", "overdriving", "other")
+RUN_KINDS = ("standing", "walked", *REASON_KINDS)
 
 
 def sim_breakdown(trials: list[FrozenTrial]) -> dict[str, float]:
     """Share of the simulated seconds of ``trials`` per kind of run, from their stored runs.
 
-    A run "walked", or it is a fall: "fell" (trunk tilt or height), "skating", "overdriving" or
-    "other" (IK, divergence). The standing test is what the runs leave of a trial's seconds.
+    A run "walked", or it ended as :func:`~qwalk.evaluation.reason_kind` names its reason (a
+    "fell" of trunk tilt or height, "slip", "slide", "overdrive", "IK", "diverged"). The standing
+    test is what the runs leave of a trial's seconds.
     """
     seconds = dict.fromkeys(RUN_KINDS, 0.0)
     for trial in trials:
@@ -336,8 +337,7 @@ def sim_breakdown(trials: list[FrozenTrial]) -> dict[str, float]:
 def _run_kind(run: dict) -> str:
     if not run["fell"]:
         return "walked"
-    reason = run["reason"].split(":")[0]
-    return reason if reason in ("fell", "skating", "overdriving") else "other"
+    return reason_kind(run["reason"]) or "fell"
 
 
 def bench_recipe(robot: str = "wolfgang", trials: int = 50, jobs: int = 2, seed: int = 0) -> dict:
