@@ -212,3 +212,23 @@ def test_the_ladder_names_why_a_run_did_not_count() -> None:
     )
     labels = ["fall", "slide", "slip", "overdrive", "IK", "diverged"]
     assert [fall_label(reason) for reason in reasons] == labels
+
+
+def test_zero_total(capsys: pytest.CaptureFixture[str]) -> None:
+    line = one_line_error(capsys, ["optimize", "--total", "0"])
+    assert line == "qwalk: error: --total must be at least 1, got 0"
+
+
+def test_trials_and_total_together_are_refused(capsys: pytest.CaptureFixture[str]) -> None:
+    line = one_line_error(capsys, ["optimize", "--trials", "3", "--total", "3"])
+    assert "not allowed with argument" in line
+
+
+def test_total_runs_a_study_up_to_its_budget_and_no_further(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    url = f"journal:///{tmp_path}/total.log"
+    argv = ["optimize", "--sampler", "random", "--storage", url, "--study", "budget", "--json"]
+    for total, complete in ((2, 2), (2, 2), (3, 3)):  # the second run adds nothing
+        assert main([*argv, "--total", str(total)]) == 0
+        assert json.loads(capsys.readouterr().out)["complete"] == complete

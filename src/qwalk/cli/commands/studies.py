@@ -17,7 +17,15 @@ def register_optimize(commands: options.Commands) -> None:
     opt.add_argument(
         "--sampler", default="recipe", help="motpe, mmotpe, tpe, mtpe, cmaes, nsga2, random, recipe"
     )
-    opt.add_argument("--trials", type=int, default=30, help="trials to add in this run")
+    budget = opt.add_mutually_exclusive_group()
+    budget.add_argument("--trials", type=int, default=30, help="trials to add in this run")
+    budget.add_argument(
+        "--total",
+        type=int,
+        metavar="N",
+        help="run until the study holds N finished trials: the same command resumes an "
+        "interrupted run instead of adding --trials again",
+    )
     opt.add_argument("--jobs", type=int, default=1, help="worker processes")
     opt.add_argument("--storage", help="Optuna storage URL (default sqlite:///studies/ROBOT.db)")
     opt.add_argument("--study", help="study name (default ROBOT-SAMPLER)")
@@ -68,15 +76,25 @@ def register_optimize(commands: options.Commands) -> None:
 
 
 def _run_optimize(args: argparse.Namespace) -> int:
-    from qwalk.cli.report import ProgressDisplay
-    from qwalk.optimize import open_study, optimize
+    from dataclasses import replace
 
+    from qwalk.cli.report import ProgressDisplay
+    from qwalk.errors import QwalkError
+    from qwalk.optimize import open_study, optimize, snapshot
+
+    if args.total is not None and args.total < 1:
+        raise QwalkError(f"--total must be at least 1, got {args.total}")
     config = _study_config(args)
     # Bad robots, storages and a study made another way are reported before the progress bar.
-    open_study(config, options.robot_of(args))
-    with ProgressDisplay(config) as display:
-        outcome = optimize(config, on_progress=display.update)
-    final = outcome.progress
+    study = open_study(config, options.robot_of(args))
+    remaining = config.trials if args.total is None else args.total - snapshot(study).finished
+    if remaining < 1:
+        final, lost_workers = snapshot(study), 0  # the study holds its total already
+    else:
+        config = replace(config, trials=remaining)
+        with ProgressDisplay(config) as display:
+            outcome = optimize(config, on_progress=display.update)
+        final, lost_workers = outcome.progress, outcome.lost_workers
     summary = {
         "study": config.name,
         "storage": config.storage_url,
@@ -93,9 +111,9 @@ def _run_optimize(args: argparse.Namespace) -> int:
             f"{final.failed} failed, best f = {final.best_scalarized:.3f}, "
             f"Pareto front {final.pareto_size}"
         )
-    if outcome.lost_workers:
+    if lost_workers:
         print(
-            f"qwalk: {outcome.lost_workers} worker(s) ended abnormally; their trials are failed",
+            f"qwalk: {lost_workers} worker(s) ended abnormally; their trials are failed",
             file=sys.stderr,
         )
         return options.EXIT_RUN_FAILED
