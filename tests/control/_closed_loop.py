@@ -58,11 +58,9 @@ EVERY_PART_ON = {
     "phase_reset.effort.active": True,
     "phase_reset.imu.active": True,
     "stability_stop.active": True,
-    "velocity.turn_feedforward": False,
 }
-"""Every part of the stabilizer on but the feed-forward, the PID in its other mode (and the turn
-feed-forward of the velocity correction off: it came after the recording and changes its
-command, which turns while it walks; tests/control/test_velocity.py tests it). (With the
+"""Every part of the stabilizer on but the feed-forward, the PID in its other mode; its command
+turns while it walks, so the turn feed-forward (re-recorded with it, session 9) is on too. (With the
 effort source and the feed-forward both on, Wolfgang's walk breaks down: the IK misses its
 targets by centimetres within a second. There round-off in the targets grows to radians in a
 few ticks, as the 20 iterations of each solve end anywhere; no test of round-off.)"""
