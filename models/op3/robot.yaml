@@ -164,6 +164,11 @@ stabilizer:
       active: false
   footstep:
     active: false
+    # Turning steps swung the flying foot's toe into the support foot (feet 9.2 cm apart in
+    # best.yaml); the front of the foot's collision box lies 0.081 m ahead of the sole site
+    # (box half-length 0.057 at +0.024). bench --omni on best.yaml, 20 x 30 s, stabilizer on:
+    # no fall 80 -> 100 %, planar error 26 -> 24.8 %, turn error 17 -> 24.2 %.
+    clearance_reach: 0.081
   # Closed-loop velocity (VelocityConfig) on the plane only: bench --omni on best.yaml, 20
   # seeds x 30 s, planar error 72 -> 54 % (RMS vx 0.023 -> 0.012 m/s), turn 16 -> 17 %; with the
   # turn corrected as well the turn error rose to 30 % (8 seeds), so its bound is 0.

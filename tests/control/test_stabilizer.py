@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -31,10 +32,13 @@ from qwalk.evaluation import (
     rough_ground_benchmark,
     tune_pid,
 )
-from qwalk.gait import WalkEngine, WalkState
+from qwalk.gait import WalkEngine, WalkParams, WalkState
 from qwalk.geometry import frame_matrix
 from qwalk.robots import load_robot
 from qwalk.terrain import GRASS, add_to_spec
+
+OP3_BEST = Path(__file__).parents[2] / "studies" / "op3" / "best.yaml"
+"""The OP3's committed protocol-4 baseline: its feet 9.2 cm apart."""
 
 PATCH_HEIGHT = 0.02
 """[m] Height of the floor patch raised under the right foot while it swings."""
@@ -373,3 +377,38 @@ def test_feed_forward_makes_the_legs_follow_their_targets_closer(wolfgang) -> No
         wolfgang, StabilizerConfig().replace({"feedforward.active": False})
     )
     assert with_lead < 0.9 * without
+
+
+def _feet_touching_ticks(reach: float, seconds: float = 5.0) -> tuple[int, bool]:
+    """Ticks on which the OP3's two feet touch while it turns in place at 1 rad/s, stabilized with
+    its own config and the clearance reach ``reach``; and whether it fell."""
+    robot = load_robot("op3")
+    params = WalkParams.from_yaml(OP3_BEST)
+    base = StabilizerConfig.for_robot(robot)
+    config = dataclasses.replace(
+        base, footstep=dataclasses.replace(base.footstep, clearance_reach=reach)
+    )
+    env = QuinticWalkEnv(robot)
+    model = env.model
+    feet = {model.body("l_ank_roll_link").id, model.body("r_ank_roll_link").id}
+    controller = WalkController(robot, params, control_dt=env.dt, stabilizer=config)
+    obs, _ = env.reset(seed=0, options={"command": (0.0, 0.0, 1.0), "params": params})
+    touching = 0
+    for _ in range(round(seconds / env.dt)):
+        obs, _, fell, _, _ = env.step(controller.act(obs))
+        contacts = env.data.contact[: env.data.ncon]
+        bodies = zip(
+            model.geom_bodyid[contacts.geom1], model.geom_bodyid[contacts.geom2], strict=True
+        )
+        touching += any({int(a), int(b)} == feet for a, b in bodies)
+        if fell:
+            return touching, True
+    return touching, False
+
+
+def test_the_op3_turning_in_place_keeps_its_feet_apart_with_its_clearance_reach() -> None:
+    assert StabilizerConfig.for_robot(load_robot("op3")).footstep.clearance_reach > 0.0
+    knocked, _ = _feet_touching_ticks(0.0)
+    cleared, fell = _feet_touching_ticks(0.081)
+    assert knocked > 50  # a quarter of the ticks, measured: the toe swings into the other foot
+    assert cleared == 0 and not fell

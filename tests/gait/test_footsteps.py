@@ -3,6 +3,7 @@ chain, checked against the flat-pose transforms they stand for."""
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -67,3 +68,18 @@ def test_chain_and_odometry_compose_flat_poses() -> None:
     np.testing.assert_allclose(start_to_support(world), flat(world), atol=0.0)
     x, y, yaw = trunk_odometry(world, (0.1, 0.2, 0.5, 0.0, 0.0, 0.5))
     np.testing.assert_allclose(flat((x, y, 0.0, yaw)), flat(chained), atol=1e-12)
+
+
+def test_a_clearance_reach_sets_a_turned_foot_further_out_and_leaves_a_straight_one() -> None:
+    p = WalkParams()
+    reach = 0.08
+    for left_support, turn in itertools.product((True, False), (-0.3, 0.3)):
+        plain = footstep(p, (0.02, 0.0, turn), left_support)
+        cleared = footstep(p, (0.02, 0.0, turn), left_support, reach)
+        assert abs(cleared[1]) == pytest.approx(p.foot_distance + reach * math.sin(abs(turn)))
+        assert abs(cleared[1]) > abs(plain[1]) and cleared[1] * plain[1] > 0.0  # same side
+        assert cleared[0] == plain[0] and cleared[3] == plain[3]
+    straight = (0.03, 0.0, 0.0)
+    assert footstep(p, straight, True, reach) == footstep(p, straight, True)
+    wide = (0.0, -0.05, 0.1)  # a lateral step already further out than the rule asks
+    assert footstep(p, wide, True, reach) == footstep(p, wide, True)

@@ -89,7 +89,10 @@ class WalkController:
             raise ParameterError(f"control_dt must be positive, got {control_dt}")
         self.robot = robot
         self.control_dt = control_dt
-        self.engine = WalkEngine(robot.default_params if params is None else params)
+        reach = 0.0 if stabilizer is None else stabilizer.footstep.clearance_reach
+        self.engine = WalkEngine(
+            robot.default_params if params is None else params, foot_reach=reach
+        )
         self.ik = LegIK(robot, method=ik_method)
         self.stabilizer = (
             None if stabilizer is None else Stabilizer(stabilizer, robot, kinematics=self.ik)

@@ -92,6 +92,13 @@ class FootstepConfig:
     target in every trial of seeds 100-159, in every direction, and to walk at the commanded
     speed.
 
+    **Clearance.** A foot that turns swings its toe or heel sideways by ``reach·|sin(yaw)|``; on
+    a robot with its feet close together it hits the support foot: the OP3's protocol-4 gait
+    (feet 9.2 cm apart) touched feet on 24-322 ticks of each 30 s combined-command sequence, and
+    each of its 4 falls in 20 followed such contacts. ``clearance_reach`` sets the flying foot
+    down at least that much further out (:func:`~qwalk.gait.footsteps.footstep`); it acts
+    whether or not the adaptation is ``active``.
+
     Attributes:
         active: adapt the footsteps at all. Default on.
         angle_gain_x: forward step per rad of forward tip [m/rad]. Default 0.25 (the search;
@@ -144,6 +151,9 @@ class FootstepConfig:
         replan_threshold: the change of the offset on either axis that replans [m]. Default
             0.01, half the deadband: 0.005 survived less from the side (1.78), 0.02 and 0.04
             less from the front and the side (2.81 / 2.88 / 1.97 and 2.53 / 2.95 / 1.88).
+        clearance_reach: how far the foot's toe or heel reaches from its sole site [m] (see
+            **Clearance**). Default 0: the reference's footsteps; the OP3 sets 0.081, the front
+            of its foot's collision box.
     """
 
     active: bool = True
@@ -163,6 +173,7 @@ class FootstepConfig:
     replan: bool = True
     replan_max_phase: float = 0.7
     replan_threshold: float = 0.01
+    clearance_reach: float = 0.0
 
     def __post_init__(self) -> None:
         check_flag(self, "active")
@@ -171,7 +182,7 @@ class FootstepConfig:
         check_number(self, "replan_threshold", lo=0.0)
         for name in ("angle_gain_x", "rate_gain_x", "angle_gain_y", "rate_gain_y"):
             check_number(self, name)
-        for name in ("deadband_x", "max_x", "deadband_y", "max_y"):
+        for name in ("deadband_x", "max_x", "deadband_y", "max_y", "clearance_reach"):
             check_number(self, name, lo=0.0)
         check_number(self, "level_deadband_forward", lo=0.0)
         check_number(self, "level_deadband_backward", lo=0.0)

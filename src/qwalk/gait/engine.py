@@ -92,6 +92,8 @@ class WalkEngine:
 
     Args:
         params: the walk parameters (defaults: :class:`~qwalk.gait.params.WalkParams`).
+        foot_reach: keep a turned flying foot's corner clear of the support foot
+            (:func:`~qwalk.gait.footsteps.footstep`) [m]; 0, the reference's footsteps.
 
     The command ``cmd = (vx [m/s], vy [m/s], wz [rad/s])`` is mapped to a footstep at the start of
     each half step: ``step_x = vx·H·x_speed_multiplier + x_bias``,
@@ -104,9 +106,12 @@ class WalkEngine:
     ``stop=True`` stops.
     """
 
-    def __init__(self, params: WalkParams | None = None) -> None:
+    def __init__(self, params: WalkParams | None = None, *, foot_reach: float = 0.0) -> None:
+        if not foot_reach >= 0.0:
+            raise ParameterError(f"foot_reach must be >= 0, got {foot_reach}")
         self._params = WalkParams() if params is None else _checked(params)
         self._pending: WalkParams | None = None
+        self._foot_reach = float(foot_reach)
         self.reset()
 
     @property
@@ -369,7 +374,9 @@ class WalkEngine:
             last = flat_pose(foot_state)
         self._state = state
         if state in _STEP_STATES:
-            plan = StepPlan(p, state, trunk_state, foot_state, last, self._left_support)
+            plan = StepPlan(
+                p, state, trunk_state, foot_state, last, self._left_support, self._foot_reach
+            )
             self._half = HalfStep.step(plan, self._cmd)
         elif state is WalkState.STOP_MOVEMENT:
             self._half = HalfStep.stop_movement(p, trunk_state, foot_state, self._left_support)

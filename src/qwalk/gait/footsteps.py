@@ -51,11 +51,17 @@ def step_orders(p: WalkParams, cmd: tuple[float, float, float]) -> tuple[float, 
     return step_x, step_y, step_yaw
 
 
-def footstep(p: WalkParams, step: tuple[float, float, float], left_support: bool) -> Footstep:
+def footstep(
+    p: WalkParams, step: tuple[float, float, float], left_support: bool, reach: float = 0.0
+) -> Footstep:
     """Target of the flying foot relative to the support foot for ``step`` (x, y, yaw).
 
     The feet pivot about their midpoint: the foot lands on the line through the support
     foot perpendicular to the mean heading yaw/2. Lateral steps are added only outwards.
+    With ``reach`` > 0 [m] (how far a toe or heel reaches from the ankle, the stabilizer's
+    :attr:`~qwalk.control.FootstepConfig.clearance_reach`) the foot lands at least
+    ``foot_distance + reach·|sin(yaw)|`` to the side, so that a turned foot's corner stays as
+    far from the support foot as a straight one's edge.
     """
     step_x, step_y, step_yaw = step
     side = -1.0 if left_support else 1.0  # +1: the left foot flies
@@ -63,6 +69,8 @@ def footstep(p: WalkParams, step: tuple[float, float, float], left_support: bool
     y = side * math.cos(0.5 * step_yaw) * p.foot_distance
     if side * step_y > 0.0:
         y += step_y
+    if reach > 0.0:
+        y = side * max(abs(y), p.foot_distance + reach * abs(math.sin(step_yaw)))
     return x, y, 0.0, step_yaw
 
 

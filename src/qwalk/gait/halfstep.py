@@ -103,7 +103,7 @@ class HalfStep:
         p, state = plan.params, plan.state
         in_place = state is WalkState.START_MOVEMENT or state is WalkState.STOP_STEP
         step = (0.0, 0.0, 0.0) if in_place else step_orders(p, cmd)
-        foot, trunk = step_knots(plan, footstep(p, step, plan.left_support))
+        foot, trunk = step_knots(plan, footstep(p, step, plan.left_support, plan.foot_reach))
         ds = p.double_support_ratio * 0.5 / p.freq
         return cls(
             trunk=PoseSpline.from_knots(trunk),
@@ -126,7 +126,7 @@ class HalfStep:
         if t >= put_down_time(p, self.ds_end):
             return None
         step = step_orders(p, cmd)
-        foot, trunk = step_knots(plan, footstep(p, step, plan.left_support))
+        foot, trunk = step_knots(plan, footstep(p, step, plan.left_support, plan.foot_reach))
         return HalfStep(
             trunk=join(trunk, t, self.trunk.state(t)),
             foot=join(foot, t, self.foot.state(t)),

@@ -35,6 +35,7 @@ class StepPlan:
         foot_state: the flying foot's pose state at its start, support frame.
         last: the flying foot's flat pose at its start, support frame.
         left_support: whether the left foot is the support foot.
+        foot_reach: the footstep's clearance reach [m] (:func:`~qwalk.gait.footsteps.footstep`).
     """
 
     params: WalkParams
@@ -43,6 +44,7 @@ class StepPlan:
     foot_state: State6
     last: Footstep
     left_support: bool
+    foot_reach: float = 0.0
 
 
 def put_down_time(p: WalkParams, ds: float) -> float:
