@@ -77,11 +77,13 @@ class StabilizerConfig:
           replan: true
           replan_max_phase: 0.7
           replan_threshold: 0.01
+          clearance_reach: 0.0
         feedforward:
           active: true
           gain: 0.25
         velocity:
           active: false
+          turn_feedforward: true
           gain: 0.3
           max_x: 0.1
           max_y: 0.1
