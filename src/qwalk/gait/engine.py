@@ -87,13 +87,19 @@ def _checked(params: object) -> WalkParams:
     return params
 
 
+def _checked_reach(foot_reach: float) -> float:
+    """``foot_reach`` as a float if it is >= 0; else a :class:`~qwalk.errors.ParameterError`."""
+    if not foot_reach >= 0.0:
+        raise ParameterError(f"foot_reach must be >= 0, got {foot_reach}")
+    return float(foot_reach)
+
+
 class WalkEngine:
     """Omnidirectional quintic-spline walk: ``update(dt, cmd, stop)`` once per control tick.
 
     Args:
         params: the walk parameters (defaults: :class:`~qwalk.gait.params.WalkParams`).
-        foot_reach: keep a turned flying foot's corner clear of the support foot
-            (:func:`~qwalk.gait.footsteps.footstep`) [m]; 0, the reference's footsteps.
+        foot_reach: a turned foot's clearance reach [m] (:func:`~qwalk.gait.footsteps.footstep`).
 
     The command ``cmd = (vx [m/s], vy [m/s], wz [rad/s])`` is mapped to a footstep at the start of
     each half step: ``step_x = vx·H·x_speed_multiplier + x_bias``,
@@ -107,11 +113,9 @@ class WalkEngine:
     """
 
     def __init__(self, params: WalkParams | None = None, *, foot_reach: float = 0.0) -> None:
-        if not foot_reach >= 0.0:
-            raise ParameterError(f"foot_reach must be >= 0, got {foot_reach}")
         self._params = WalkParams() if params is None else _checked(params)
         self._pending: WalkParams | None = None
-        self._foot_reach = float(foot_reach)
+        self._foot_reach = _checked_reach(foot_reach)
         self.reset()
 
     @property
@@ -374,9 +378,8 @@ class WalkEngine:
             last = flat_pose(foot_state)
         self._state = state
         if state in _STEP_STATES:
-            plan = StepPlan(
-                p, state, trunk_state, foot_state, last, self._left_support, self._foot_reach
-            )
+            reach = self._foot_reach
+            plan = StepPlan(p, state, trunk_state, foot_state, last, self._left_support, reach)
             self._half = HalfStep.step(plan, self._cmd)
         elif state is WalkState.STOP_MOVEMENT:
             self._half = HalfStep.stop_movement(p, trunk_state, foot_state, self._left_support)

@@ -17,15 +17,7 @@ def register_optimize(commands: options.Commands) -> None:
     opt.add_argument(
         "--sampler", default="recipe", help="motpe, mmotpe, tpe, mtpe, cmaes, nsga2, random, recipe"
     )
-    budget = opt.add_mutually_exclusive_group()
-    budget.add_argument("--trials", type=int, default=30, help="trials to add in this run")
-    budget.add_argument(
-        "--total",
-        type=int,
-        metavar="N",
-        help="run until the study holds N finished trials: the same command resumes an "
-        "interrupted run instead of adding --trials again",
-    )
+    _add_budget(opt)
     opt.add_argument("--jobs", type=int, default=1, help="worker processes")
     opt.add_argument("--storage", help="Optuna storage URL (default sqlite:///studies/ROBOT.db)")
     opt.add_argument("--study", help="study name (default ROBOT-SAMPLER)")
@@ -73,6 +65,19 @@ def register_optimize(commands: options.Commands) -> None:
     opt.add_argument("--grace-period", type=float, default=30.0, help=argparse.SUPPRESS)
     options.add_json(opt)
     opt.set_defaults(run=_run_optimize)
+
+
+def _add_budget(opt: argparse.ArgumentParser) -> None:
+    """``--trials`` (added by this run) or ``--total`` (held by the study at the end)."""
+    budget = opt.add_mutually_exclusive_group()
+    budget.add_argument("--trials", type=int, default=30, help="trials to add in this run")
+    budget.add_argument(
+        "--total",
+        type=int,
+        metavar="N",
+        help="run until the study holds N finished trials: the same command resumes an "
+        "interrupted run instead of adding --trials again",
+    )
 
 
 def _run_optimize(args: argparse.Namespace) -> int:
