@@ -20,10 +20,11 @@ class _Legs:
     def __init__(self, name: str) -> None:
         robot = load_robot(name)
         self.name, self.trunk_body = robot.name, robot.trunk_body
-        self.sole_sites, self.leg_joints, self.ik_seed = (
+        self.sole_sites, self.leg_joints, self.ik_seed, self.arm_pose = (
             robot.sole_sites,
             robot.leg_joints,
             robot.ik_seed,
+            robot.arm_pose,
         )
         self.make_spec = robot.make_spec
 

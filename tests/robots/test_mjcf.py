@@ -7,6 +7,7 @@ without it); a variant with torque motors is written by the test into a temporar
 from __future__ import annotations
 
 import re
+from dataclasses import replace
 from pathlib import Path
 
 import mujoco
@@ -19,6 +20,7 @@ from qwalk.control import WalkController
 from qwalk.envs import QuinticWalkEnv
 from qwalk.errors import RobotError
 from qwalk.evaluation import run_walk
+from qwalk.kinematics import LegIK
 from qwalk.robots import SERVO_SATURATION_ERROR, Robot, load_robot
 from qwalk.robots.mjcf.actuators import max_standing_sag, standing_gains
 
@@ -30,6 +32,9 @@ MIN_SHARE = 0.75
 """A walk must cover this share of the commanded distance."""
 G1 = ("unitree_g1", "g1.xml")
 APOLLO = ("apptronik_apollo", "apptronik_apollo.xml")
+T1 = ("booster_t1", "t1.xml")
+T1_COMMAND = (0.1, 0.0, 0.0)
+"""The Booster T1's derived gait walks 0.1 m/s (at 0.15 it falls within 10 s)."""
 
 
 @pytest.fixture(scope="module")
@@ -40,6 +45,49 @@ def g1() -> Robot:
 @pytest.fixture(scope="module")
 def apollo() -> Robot:
     return load_robot(menagerie_model(*APOLLO))
+
+
+@pytest.fixture(scope="module")
+def t1() -> Robot:
+    return load_robot(menagerie_model(*T1))
+
+
+def test_t1_legs_hang_from_a_held_waist(t1: Robot) -> None:
+    # The free joint is on the torso and both legs hang from the Waist joint below it: the
+    # trunk stays the free body, the Waist is held like the arms.
+    assert t1.trunk_body == "Trunk"
+    assert t1.leg_joints["left"] == tuple(
+        f"Left_{j}"
+        for j in ("Hip_Pitch", "Hip_Roll", "Hip_Yaw", "Knee_Pitch", "Ankle_Pitch", "Ankle_Roll")
+    )
+    assert t1.leg_joints["right"][0] == "Right_Hip_Pitch"
+    assert t1.arm_pose["Waist"] == 0.0
+
+
+def test_the_ik_freezes_a_held_waist_at_its_angle(t1: Robot) -> None:
+    turned = replace(t1, arm_pose={**t1.arm_pose, "Waist": 0.3})
+    ik = LegIK(turned, method="newton")
+    q = ik.legs.seed[ik.legs.qpos_adr]
+    left, right = (pose[0] for pose in ik.sole_poses_batch(q[None]))
+    model = turned.make_model()
+    data = mujoco.MjData(model)
+    data.qpos[model.joint("Waist").qposadr[0]] = 0.3
+    names = turned.leg_joints["left"] + turned.leg_joints["right"]
+    for name, angle in zip(names, q, strict=True):
+        data.qpos[model.joint(name).qposadr[0]] = angle
+    mujoco.mj_kinematics(model, data)
+    trunk = model.body(turned.trunk_body).id
+    for side, pose in (("left", left), ("right", right)):
+        site = model.site(turned.sole_sites[side]).id
+        rotation = data.xmat[trunk].reshape(3, 3)
+        position = rotation.T @ (data.site_xpos[site] - data.xpos[trunk])
+        assert pose[:3, 3] == pytest.approx(position, abs=1e-9)
+        assert pose[:3, :3] == pytest.approx(
+            rotation.T @ data.site_xmat[site].reshape(3, 3), abs=1e-9
+        )
+    # The turn is real: with the waist at 0 the soles sit elsewhere in the trunk frame.
+    straight = LegIK(t1, method="newton").sole_poses_batch(q[None])[0][0]
+    assert abs(straight[:3, 3] - left[:3, 3]).max() > 0.01
 
 
 def test_g1_detection(g1: Robot) -> None:
@@ -151,6 +199,13 @@ def test_apollo_walks_with_no_config(apollo: Robot) -> None:
     report = run_walk(apollo, None, COMMAND, SECONDS)
     assert not report.fell
     assert report.displacement[0] >= MIN_SHARE * COMMAND[0] * SECONDS
+
+
+@pytest.mark.slow
+def test_t1_walks_with_no_config(t1: Robot) -> None:
+    report = run_walk(t1, None, T1_COMMAND, SECONDS)
+    assert not report.fell
+    assert report.displacement[0] >= MIN_SHARE * T1_COMMAND[0] * SECONDS
 
 
 @pytest.mark.slow

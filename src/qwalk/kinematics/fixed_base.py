@@ -130,24 +130,70 @@ def _leg_chain_bodies(
 def fixed_base_model(robot: LegModel) -> mujoco.MjModel:
     """The legs of `robot` on a fixed trunk: world frame = trunk frame, only leg joints.
 
+    A held joint on both trunk-to-sole chains (a waist) is frozen at its ``arm_pose`` angle.
+
     Of the equality constraints only the active joint equalities between two leg joints remain.
 
     Raises:
         RobotError: a sole site or the trunk body is missing, a trunk-to-sole chain holds a joint
-            that is not a leg joint of that side (or misses one), or a joint sits above the trunk.
+            that is neither a leg joint of that side nor held (``arm_pose``: a waist above both
+            legs, frozen at its angle), or misses one, or a joint sits above the trunk.
     """
     spec = robot.make_spec()
     keep, chain_joints = _leg_chain_bodies(spec, robot)
+    leg_joint_names = {name for side in SIDES for name in robot.leg_joints[side]}
+    held = {
+        name: robot.arm_pose[name]
+        for side in SIDES
+        for name in chain_joints[side]
+        if name not in leg_joint_names and name in robot.arm_pose
+    }
     for side in SIDES:
-        if sorted(chain_joints[side]) != sorted(robot.leg_joints[side]):
+        chain = sorted(name for name in chain_joints[side] if name not in held)
+        if chain != sorted(robot.leg_joints[side]):
             raise RobotError(
                 f"the joints from {robot.trunk_body!r} to sole site "
-                f"{robot.sole_sites[side]!r} of {robot.name} are {sorted(chain_joints[side])}, "
+                f"{robot.sole_sites[side]!r} of {robot.name} are {chain}, "
                 f"but its {side} leg joints are {sorted(robot.leg_joints[side])}"
             )
-    leg_joint_names = {name for side in SIDES for name in robot.leg_joints[side]}
+    for name, angle in held.items():
+        _freeze(spec, name, angle)
     _prune_to_legs(spec, robot, keep, leg_joint_names)
     return _put_trunk_on_world(spec, robot)
+
+
+def _freeze(spec: mujoco.MjSpec, name: str, angle: float) -> None:
+    """Replace the held joint ``name`` on a trunk-to-sole chain (a waist both legs hang from)
+    by its body's pose at ``angle`` [rad] (or [m]): ``body · T(p) R(a, θ) T(-p)`` for a hinge
+    of axis ``a`` through ``p``, a shift ``θ a`` for a slide, ``θ`` from the joint's ``qpos0``.
+
+    Raises:
+        RobotError: the joint shares its body with another joint (their order would matter).
+    """
+    model = spec.compile()
+    joint = model.joint(name)
+    body = int(model.jnt_bodyid[joint.id])
+    if model.body_jntnum[body] != 1:
+        raise RobotError(
+            f"held joint {name!r} shares its body {model.body(body).name!r} with another joint"
+        )
+    theta = angle - float(model.qpos0[model.jnt_qposadr[joint.id]])
+    axis, anchor = model.jnt_axis[joint.id], model.jnt_pos[joint.id]
+    pos, quat = model.body_pos[body].copy(), model.body_quat[body].copy()
+    rotation, turned = np.empty(4), np.empty(3)
+    if model.jnt_type[joint.id] == mujoco.mjtJoint.mjJNT_SLIDE:
+        rotation[:], turned[:] = (1.0, 0.0, 0.0, 0.0), anchor - theta * axis
+    else:
+        mujoco.mju_axisAngle2Quat(rotation, axis, theta)
+        mujoco.mju_rotVecQuat(turned, anchor, rotation)
+    shift = np.empty(3)
+    mujoco.mju_rotVecQuat(shift, anchor - turned, quat)
+    frozen = spec.body(model.body(body).name)
+    frozen.alt.type = mujoco.mjtOrientation.mjORIENTATION_QUAT
+    frozen.pos = pos + shift
+    mujoco.mju_mulQuat(quat, quat.copy(), rotation)
+    frozen.quat = quat
+    spec.delete(spec.joint(name))
 
 
 def _prune_to_legs(

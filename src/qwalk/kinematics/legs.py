@@ -28,6 +28,8 @@ class LegModel(Protocol):
             vectors left leg first, each in this order.
         ik_seed: leg joint -> angle [rad] (or [m]) of the bent-knee seed; joints not named keep
             their ``qpos0``.
+        arm_pose: held joint -> angle [rad] (or [m]); the IK freezes the ones on a
+            trunk-to-sole chain (a waist both legs hang from) there and ignores the others.
     """
 
     @property
@@ -44,6 +46,9 @@ class LegModel(Protocol):
 
     @property
     def ik_seed(self) -> Mapping[str, float]: ...
+
+    @property
+    def arm_pose(self) -> Mapping[str, float]: ...
 
     def make_spec(self) -> mujoco.MjSpec:
         """A fresh MuJoCo spec of the whole robot (free-floating trunk), for `LegIK` to prune."""

@@ -5,7 +5,7 @@ The standing pose is the keyframe ``stand`` or ``home`` if the model has one, el
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -196,10 +196,28 @@ def _sided(
     if abs(y[0] - y[1]) < 1e-6:
         raise RobotError(f"{path}: no two legs: both feet lie at the same y")
     left, right = (feet[0], feet[1]) if y[0] > y[1] else (feet[1], feet[0])
-    shared = sorted(set(left.joints) & set(right.joints))
-    if shared:
-        raise RobotError(f"{path}: the legs share the joints {shared}; name the trunk (trunk:)")
-    return {"left": left, "right": right}
+    # In a tree the joints both chains hold are the path from the trunk to where they branch:
+    # a waist between a free-floating torso and the hips (the Booster T1). The trunk stays the
+    # free body, and the waist is held like the arms (`_arm_pose`, frozen in the IK's model).
+    held = 0
+    while held < min(len(left.joints), len(right.joints)) and (
+        left.joints[held] == right.joints[held]
+    ):
+        held += 1
+    return {side: _below(path, foot, held) for side, foot in (("left", left), ("right", right))}
+
+
+def _below(path: Path, foot: Foot, held: int) -> Foot:
+    """``foot`` with its first ``held`` joints (shared with the other leg) left out."""
+    if not held:
+        return foot
+    joints = foot.joints[held:]
+    if len(joints) < MIN_LEG_JOINTS:
+        raise RobotError(
+            f"{path}: below the joints both legs hang from {list(foot.joints[:held])}, a leg has "
+            f"{len(joints)} joints {list(joints)}; a leg needs at least {MIN_LEG_JOINTS}"
+        )
+    return replace(foot, joints=joints)
 
 
 def sole_sites(
