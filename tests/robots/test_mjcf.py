@@ -33,8 +33,10 @@ MIN_SHARE = 0.75
 G1 = ("unitree_g1", "g1.xml")
 APOLLO = ("apptronik_apollo", "apptronik_apollo.xml")
 T1 = ("booster_t1", "t1.xml")
+BERKELEY = ("berkeley_humanoid", "berkeley_humanoid.xml")
 T1_COMMAND = (0.1, 0.0, 0.0)
-"""The Booster T1's derived gait walks 0.1 m/s (at 0.15 it falls within 10 s)."""
+"""The Booster T1's and the Berkeley Humanoid's derived gaits walk 0.1 m/s (at 0.15 they fall
+within 10 s)."""
 
 
 @pytest.fixture(scope="module")
@@ -50,6 +52,23 @@ def apollo() -> Robot:
 @pytest.fixture(scope="module")
 def t1() -> Robot:
     return load_robot(menagerie_model(*T1))
+
+
+@pytest.fixture(scope="module")
+def berkeley() -> Robot:
+    return load_robot(menagerie_model(*BERKELEY))
+
+
+def test_berkeley_stands_as_its_keyframe_and_within_its_ankles(berkeley: Robot) -> None:
+    # At q = 0 its legs are spread (soles 0.32 m apart, out of reach below 0.52 m): the stance
+    # is its keyframe's, 0.22 m.
+    assert berkeley.default_params.foot_distance == pytest.approx(0.221, abs=2e-3)
+    # Its ankles bend 0.52 rad, so 0.85 of its straight-leg height is out of reach: it stands
+    # in the middle of the heights it reaches, and lifts a foot within reach.
+    low, high = berkeley.search_space["trunk_height"]
+    assert low < berkeley.default_params.trunk_height < high
+    rise_low, rise_high = berkeley.search_space["foot_rise"]
+    assert rise_low <= berkeley.default_params.foot_rise <= rise_high < 0.04
 
 
 def test_t1_legs_hang_from_a_held_waist(t1: Robot) -> None:
@@ -204,6 +223,13 @@ def test_apollo_walks_with_no_config(apollo: Robot) -> None:
 @pytest.mark.slow
 def test_t1_walks_with_no_config(t1: Robot) -> None:
     report = run_walk(t1, None, T1_COMMAND, SECONDS)
+    assert not report.fell
+    assert report.displacement[0] >= MIN_SHARE * T1_COMMAND[0] * SECONDS
+
+
+@pytest.mark.slow
+def test_berkeley_walks_with_no_config(berkeley: Robot) -> None:
+    report = run_walk(berkeley, None, T1_COMMAND, SECONDS)
     assert not report.fell
     assert report.displacement[0] >= MIN_SHARE * T1_COMMAND[0] * SECONDS
 

@@ -84,6 +84,8 @@ heavy robot needs time to shift its weight between the feet."""
 MAX_DEFAULT_FOOT_RISE = 0.06
 """[m] Highest default foot rise (Wolfgang's 0.14 H): a taller robot need not lift its feet
 higher above the same floor, and a high swing of a heavy leg unbalances it."""
+LIFT_SHARE = 0.8
+"""A default foot rise that is out of reach becomes this share of the highest reachable lift."""
 FOOT_GAP_RATIO = 0.2
 """The default foot distance leaves at least this fraction of the foot width between the feet."""
 BALANCE_ITERATIONS = 4
@@ -203,10 +205,12 @@ def derive_search_space(robot: Robot) -> dict[str, tuple[float, float]]:
     if not reach.stance(h0, d):
         h0 = top * DEFAULT_HEIGHT_RATIO
     # Capped like the default foot rise, so that a tall robot's default lies inside its range.
-    rise_lo = min(MIN_FOOT_RISE_RATIO * top, MAX_DEFAULT_FOOT_RISE)
+    rise_lo = min(MIN_FOOT_RISE_RATIO * top, MAX_DEFAULT_FOOT_RISE, params.foot_rise)
     low = _bisect(lambda h: reach.stance(h, d, rise=rise_lo), min(h0, top), 0.0)
     height = (max(low, MIN_TRUNK_HEIGHT_RATIO * top), top)
     lifted = top - rise_lo  # straight legs converge slowly: stand a minimal rise lower
+    if not reach.stance(lifted, d):
+        lifted = h0  # legs that shorten little stand only near their default height
     rise_hi = _bisect(lambda r: reach.stance(lifted, d, rise=r), 0.0, lifted)
     spread = reach.sole_spacing_at_zero() + 2.0 * top * math.tan(MAX_LEG_SPREAD)
     distance = (
@@ -229,8 +233,11 @@ def derive_search_space(robot: Robot) -> dict[str, tuple[float, float]]:
         "trunk_y_offset": y_offset,
         "trunk_z_movement": (0.0, (height[1] - height[0]) / 2.0),
     }
+    # Rounded inwards, then widened to hold the default again (the rounding may cut it off).
     return {
-        name: (math.ceil(lo * 1e4) / 1e4, math.floor(hi * 1e4) / 1e4)
+        name: _holding(
+            getattr(params, name), [math.ceil(lo * 1e4) / 1e4, math.floor(hi * 1e4) / 1e4]
+        )
         for name, (lo, hi) in ranges.items()
     }
 
@@ -259,12 +266,33 @@ def _timing(params: WalkParams, top: float) -> WalkParams:
     )
 
 
-def derive_default_params(robot: Robot) -> tuple[WalkParams, dict[str, float], float]:
+def _default_stance(reach: _Reach, top: float, d: float) -> tuple[float, float]:
+    """[m] The default (trunk height, foot rise) with the feet `d` apart: DEFAULT_HEIGHT_RATIO
+    and DEFAULT_FOOT_RISE_RATIO of the straight-leg height `top` (the rise at most
+    MAX_DEFAULT_FOOT_RISE). Where that crouch is out of reach, the middle of the reachable
+    heights, and a rise within LIFT_SHARE of the highest lift there: the Berkeley Humanoid's
+    ankles bend 0.52 rad, so it stands between 0.53 and 0.56 m (above 0.85 H) and lifts a foot
+    3 cm at most."""
+    height = DEFAULT_HEIGHT_RATIO * top
+    rise = min(DEFAULT_FOOT_RISE_RATIO * top, MAX_DEFAULT_FOOT_RISE)
+    if reach.stance(height, d):
+        return height, rise
+    height = (_bisect(lambda h: reach.stance(h, d), top, 0.0) + top) / 2.0
+    if reach.stance(height, d, rise=rise):
+        return height, rise
+    return height, LIFT_SHARE * _bisect(lambda r: reach.stance(height, d, rise=r), 0.0, rise)
+
+
+def derive_default_params(
+    robot: Robot, standing_spacing: float | None = None
+) -> tuple[WalkParams, dict[str, float], float]:
     """Default walk parameters scaled from the legs, the trunk balanced over the feet.
 
     With H the straight-leg height (:func:`stance_height_limit`): foot_distance = the q = 0 sole
-    spacing, at least (1 + FOOT_GAP_RATIO) foot widths; trunk_height = DEFAULT_HEIGHT_RATIO H;
-    foot_rise = DEFAULT_FOOT_RISE_RATIO H, at most MAX_DEFAULT_FOOT_RISE; trunk_z_movement 0;
+    spacing (or ``standing_spacing``, the spacing of the model's own standing pose, where that
+    is narrower), at least (1 + FOOT_GAP_RATIO) foot widths; trunk_height = DEFAULT_HEIGHT_RATIO H
+    and foot_rise = DEFAULT_FOOT_RISE_RATIO H, at most MAX_DEFAULT_FOOT_RISE, both within reach
+    (:func:`_default_stance`); trunk_z_movement 0;
     trunk_x_offset / trunk_y_offset put the centre of mass of the standing pose over the middle of
     the soles. Timing and trunk shape keep the :class:`WalkParams` defaults, but for a robot
     with H above TALL_LEG_HEIGHT: freq times sqrt(REFERENCE_LEG_HEIGHT / H) and
@@ -275,12 +303,14 @@ def derive_default_params(robot: Robot) -> tuple[WalkParams, dict[str, float], f
         height [m]).
     """
     reach = _Reach(robot)
-    d = max(reach.sole_spacing_at_zero(), (1.0 + FOOT_GAP_RATIO) * robot.foot_size[1])
+    spacing = min(reach.sole_spacing_at_zero(), standing_spacing or math.inf)
+    d = max(spacing, (1.0 + FOOT_GAP_RATIO) * robot.foot_size[1])
     top = reach.highest(d)
+    height, rise = _default_stance(reach, top, d)
     params = _timing(WalkParams(), top).replace(
         foot_distance=d,
-        trunk_height=DEFAULT_HEIGHT_RATIO * top,
-        foot_rise=min(DEFAULT_FOOT_RISE_RATIO * top, MAX_DEFAULT_FOOT_RISE),
+        trunk_height=height,
+        foot_rise=rise,
         trunk_z_movement=0.0,
         trunk_x_offset=0.0,
         trunk_y_offset=0.0,
@@ -298,15 +328,22 @@ def derive_default_params(robot: Robot) -> tuple[WalkParams, dict[str, float], f
     return params, seed, params.trunk_height
 
 
-def derive_robot(robot: Robot, overrides: dict[str, Any], path: Path, where: Path | None) -> Robot:
+def derive_robot(
+    robot: Robot,
+    overrides: dict[str, Any],
+    path: Path,
+    where: Path | None,
+    standing_spacing: float | None = None,
+) -> Robot:
     """An imported ``robot`` with its stance, defaults and search ranges from the kinematics; the
     overrides (read from ``where``) have the last word. The last step of the URDF and MJCF
-    imports.
+    imports; ``standing_spacing`` [m] is the sole spacing of the model's own standing pose
+    (an MJCF's keyframe; see :func:`derive_default_params`).
 
     Raises:
         RobotError: no stance is reachable, or the overrides are bad.
     """
-    params, seed, standing = derive_default_params(robot)
+    params, seed, standing = derive_default_params(robot, standing_spacing)
     params = override_default_params(params, overrides, where)
     robot = replace(robot, default_params=params, ik_seed=seed, standing_trunk_height=standing)
     own = override_search_space(derive_search_space(robot), overrides, where)

@@ -23,6 +23,7 @@ from qwalk.gait import WalkParams
 from qwalk.geometry import SIDES
 from qwalk.robots.build import (
     ModelSource,
+    SiteSpec,
     mujoco_message,
     pressure_sensor_names,
     strip_visual_meshes,
@@ -146,8 +147,32 @@ def load_mjcf_robot(path: str | Path, config: str | Path | None = None) -> Robot
             servos=servo_model(name, found),
         ),
     )
-    robot = derive_robot(finalize_robot(robot), overrides, path, where)
+    spacing = _standing_spacing(model, data, trunk, feet, names, sites)
+    robot = derive_robot(finalize_robot(robot), overrides, path, where, spacing)
     return _stiffened(robot, motors, found)
+
+
+def _standing_spacing(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    trunk: int,
+    feet: dict[str, Foot],
+    names: dict[str, str],
+    sites: list[SiteSpec],
+) -> float:
+    """[m] Lateral distance of the soles in the trunk frame, in the standing pose: the stance
+    the model's authors stood it in (the Berkeley Humanoid's 0.22 m; 0.32 m at q = 0)."""
+    added = {site.name: site for site in sites}
+    soles = []
+    for side in SIDES:
+        site = added.get(names[side])
+        if site is None:
+            soles.append(data.site_xpos[model.site(names[side]).id])
+            continue
+        body = feet[side].body
+        soles.append(data.xpos[body] + data.xmat[body].reshape(3, 3) @ np.array(site.pos))
+    offset = data.xmat[trunk].reshape(3, 3).T @ (soles[0] - soles[1])
+    return float(abs(offset[1]))
 
 
 def _stiffened(robot: Robot, motors: tuple[MotorServo, ...], found: dict[str, Servo]) -> Robot:
