@@ -222,18 +222,15 @@ def sole_sites(
     hip_z = min(nodes[_first_moving(nodes, foot)].world[2, 3] for foot in feet.values())
     leg_length = max(hip_z - ground, 1e-3)
     sites, foot_sizes, widened = [], [], []
-    fallback = np.array(FALLBACK_FOOT[:2]) * leg_length / 2.0
     for side, foot in feet.items():
-        rotation, centre, half, replacement = _sole(nodes, foot, leg_length)
-        if np.any(half[:2] < MIN_SOLE_RATIO * fallback):
-            name = nodes[foot.head].link.name
-            widened.append(f"{name!r} {2 * half[0]:.3f} x {2 * half[1]:.3f} m")
-            half = np.concatenate([np.maximum(half[:2], fallback), half[2:]])
-            replacement = [_sole_geom(nodes[foot.head], centre, half, rotation)]
-        if replacement is not None:
+        sole = _sole(nodes, foot, leg_length)
+        rotation, centre, half = sole.rotation, sole.centre, sole.half
+        if sole.spanned is not None:
+            widened.append(f"{nodes[foot.head].link.name!r} {sole.spanned}")
+        if sole.replacement is not None:
             for index, node in enumerate(nodes):
                 if node.head == foot.head:
-                    node.geoms = replacement if index == foot.head else []
+                    node.geoms = sole.replacement if index == foot.head else []
         bottom = centre - rotation[:, 2] * half[2]
         sites.append(
             SiteSpec(
@@ -245,6 +242,7 @@ def sole_sites(
         )
         foot_sizes.append((2 * half[0], 2 * half[1]))
     if widened:
+        fallback = _fallback_half(leg_length)
         warnings.warn(
             f"{path}: the collision geometry of the feet spans only {', '.join(widened)}; soles "
             f"of {2 * fallback[0]:.3f} x {2 * fallback[1]:.3f} m stand in (a box collision on "
@@ -273,11 +271,27 @@ def _first_moving(nodes: list[Node], foot: Foot) -> int:
     return next(i for i, n in enumerate(nodes) if n.joint is not None and n.joint.name == first)
 
 
-def _sole(
-    nodes: list[Node], foot: Foot, leg_length: float
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[Geom] | None]:
-    """(rotation (3, 3), centre (3,), half extents (3,)) of the sole box in the foot body frame,
-    and the geoms that replace the foot's (None to keep them: they are all boxes)."""
+@dataclass(frozen=True, kw_only=True)
+class _Sole:
+    """A foot's sole box in the foot body frame: ``rotation`` (3, 3), ``centre`` (3,) and
+    ``half`` extents (3,) [m]; the geoms that replace the foot's (None: keep them, all boxes);
+    and what the foot's own geometry spanned when it was too small to stand on (else None)."""
+
+    rotation: np.ndarray
+    centre: np.ndarray
+    half: np.ndarray
+    replacement: list[Geom] | None
+    spanned: str | None = None
+
+
+def _fallback_half(leg_length: float) -> np.ndarray:
+    """[m] (length, width) / 2 of the sole that stands in for a missing or tiny one."""
+    return np.array(FALLBACK_FOOT[:2]) * leg_length / 2.0
+
+
+def _sole(nodes: list[Node], foot: Foot, leg_length: float) -> _Sole:
+    """The sole box of a foot: around its collision geoms, or of FALLBACK_FOOT size where it has
+    none or they span less than :data:`MIN_SOLE_RATIO` of that in length or width (a point)."""
     head = nodes[foot.head]
     members = [i for i, n in enumerate(nodes) if n.head == foot.head]
     in_head = [(i, head_transform(nodes, i)) for i in members]
@@ -298,10 +312,21 @@ def _sole(
         length, width, height = (leg_length * r for r in FALLBACK_FOOT)
         half = np.array([length, width, height]) / 2.0
         centre = rotation @ np.array([0.0, 0.0, -half[2]])
+    fallback = _fallback_half(leg_length)
+    if np.any(half[:2] < MIN_SOLE_RATIO * fallback):
+        spanned = f"{2 * half[0]:.3f} x {2 * half[1]:.3f} m"
+        half = np.concatenate([np.maximum(half[:2], fallback), half[2:]])
+        return _Sole(
+            rotation=rotation,
+            centre=centre,
+            half=half,
+            replacement=[_sole_geom(head, centre, half, rotation)],
+            spanned=spanned,
+        )
     replacement = None
     if not geoms or len(boxes) != len(geoms):
         replacement = [_sole_geom(head, centre, half, rotation)]
-    return rotation, centre, half, replacement
+    return _Sole(rotation=rotation, centre=centre, half=half, replacement=replacement)
 
 
 def _sole_geom(head: Node, centre: np.ndarray, half: np.ndarray, rotation: np.ndarray) -> Geom:
