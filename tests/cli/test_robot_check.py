@@ -110,3 +110,17 @@ def test_a_speed_must_be_positive(capsys: pytest.CaptureFixture[str]) -> None:
 def test_a_faster_speed_walks_wolfgang(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["robot-check", "wolfgang", "--speed", "0.15", "--json"]) == 0
     assert np.isclose(json.loads(capsys.readouterr().out)["command"][0], 0.15)
+
+
+def test_the_walk_comes_with_its_plausibility_figures_and_the_protocols_verdict(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # Bez's defaults walk the first rung as the protocol counts walking; Wolfgang's defaults
+    # slide 1.0 cm per stance there, which the check reports but does not judge.
+    walker = check_robot(load_robot(WALKER))
+    assert walker.plausibility is not None and walker.plausibility.stances > 0
+    assert walker.protocol_verdict == ""
+    assert main(["robot-check", "wolfgang", "--json"]) == 1
+    report = json.loads(capsys.readouterr().out)
+    assert report["plausibility"]["slide_per_stance"] > 0.5
+    assert report["protocol_verdict"].startswith("skating: slide")

@@ -27,6 +27,7 @@ import numpy as np
 from qwalk.control import WalkController
 from qwalk.envs.quintic_walk import QuinticWalkEnv
 from qwalk.errors import QwalkError
+from qwalk.evaluation.plausibility import Plausibility
 from qwalk.evaluation.protocol_config import ProtocolConfig
 from qwalk.evaluation.walk import run_walk
 from qwalk.geometry import SIDES
@@ -140,6 +141,11 @@ class RobotCheck:
         command: (vx [m/s], vy [m/s], wz [rad/s]) of the walk; ``walk_seconds`` [s] asked for,
             ``walked_seconds`` [s] walked (less after a fall), ``fell`` whether it fell, and
             ``distance`` [m] the trunk travelled along the start heading.
+        plausibility: The walk's slip, slide and servo figures
+            (:class:`~qwalk.evaluation.plausibility.Plausibility`; None if no tick walked), and
+            ``protocol_verdict`` why the trial protocol would not count it as walking (skating
+            or overdriving; "" if it would). The check's rule does not judge them: a derived
+            gait at the first rung often slides, and the optimizer is what fixes that.
     """
 
     robot: str
@@ -161,6 +167,8 @@ class RobotCheck:
     walked_seconds: float
     fell: bool
     distance: float
+    plausibility: Plausibility | None
+    protocol_verdict: str
 
     @property
     def commanded_distance(self) -> float:
@@ -248,7 +256,14 @@ def check_robot(robot: Robot, speed: float | None = None) -> RobotCheck:
         walked_seconds=walk.sim_time,
         fell=walk.fell,
         distance=walk.displacement[0],
+        plausibility=walk.plausibility,
+        protocol_verdict=_protocol_verdict(walk.plausibility),
     )
+
+
+def _protocol_verdict(figures: Plausibility | None) -> str:
+    """Why the trial protocol would score the check walk as a fall ("" if it would not)."""
+    return "" if figures is None else ProtocolConfig().verdict(figures)
 
 
 def first_rung() -> float:

@@ -65,6 +65,8 @@ def _run_robot_check(args: argparse.Namespace) -> int:
 def _print(report: RobotCheck, picture: str | None) -> None:
     from rich.console import Console
 
+    from qwalk.evaluation.walk import plausibility_lines
+
     console = Console()
     console.print(robot_table(report))
     console.print(joint_table(report))
@@ -72,6 +74,11 @@ def _print(report: RobotCheck, picture: str | None) -> None:
     if picture:
         console.print(f"wrote {picture} (sole frames: x red, y dark green, z blue)")
     console.print(walk_line(report))
+    if report.plausibility is not None:
+        for line in plausibility_lines(report.plausibility):
+            console.print(line, highlight=False)
+    if report.protocol_verdict:
+        console.print(f"  the trial protocol would score this walk 0: {report.protocol_verdict}")
     colour = "green" if report.passed else "red"
     console.print(f"[{colour}]{report.robot} {report.verdict}[/{colour}]")
 
