@@ -27,6 +27,10 @@ def test_the_trial_section_splits_a_tick_into_engine_ik_and_the_rest() -> None:
 def test_the_recipe_section_runs_two_workers_and_reads_the_committed_study() -> None:
     figures = bench_recipe("wolfgang", trials=4, jobs=2)
     assert figures["complete"] == 4
+    # Every trial calibrates its biases before the protocol: both take a share of its time.
+    split = figures["trial_time_split"]
+    assert split["evaluation"] > 0.0 and split["calibration"] > 0.0
+    assert split["evaluation"] + split["calibration"] < 1.0
     assert figures["core_s_per_trial"] == pytest.approx(2 * figures["mean_wall_s_per_trial"])
     summary = Summary.from_yaml(STUDIES / "wolfgang" / "summary.yaml")
     assert figures["committed_study_wall_h"] == summary.wall_hours

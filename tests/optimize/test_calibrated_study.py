@@ -39,6 +39,7 @@ def test_a_calibrated_trial_walks_and_records_its_own_biases(tmp_path: Path) -> 
     assert rounds[0]["biases"] == [getattr(WOLFGANG.default_params, name) for name in BIASES]
     params = trial_params(trial, WOLFGANG)
     fitted = trial.user_attrs["calibration"]["biases"]
+    assert trial.user_attrs["calibration"]["wall_seconds"] > 0.0
     assert [getattr(params, name) for name in BIASES] == [fitted[name] for name in BIASES]
     assert params.x_bias != WOLFGANG.default_params.x_bias, "the walk in place moved it"
     # The default gait drifts 0.022 m/s back in place at its own x_bias; the second round, one

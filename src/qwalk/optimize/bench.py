@@ -11,6 +11,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from optuna.trial import TrialState
+
 from qwalk.errors import QwalkError
 from qwalk.evaluation import DIRECTIONS, REASON_KINDS, reason_kind
 from qwalk.gait import WalkEngine, WalkParams
@@ -348,7 +350,7 @@ def bench_recipe(robot: str = "wolfgang", trials: int = 50, jobs: int = 2, seed:
     baseline (``studies/<robot>/summary.yaml``), its measured wall time and trial count are
     reported beside it: the real recipe, not a projection.
     """
-    wall, sim, final, _ = _timed_study(robot, "recipe", trials=trials, jobs=jobs, seed=seed)
+    wall, sim, final, stored = _timed_study(robot, "recipe", trials=trials, jobs=jobs, seed=seed)
     figures = {
         "robot": robot,
         "trials": trials,
@@ -359,6 +361,7 @@ def bench_recipe(robot: str = "wolfgang", trials: int = 50, jobs: int = 2, seed:
         "core_s_per_trial": wall * jobs / trials,
         "sim_s_per_wall_s": sim / wall,
         "projected_recipe_h": wall / trials * RECIPE_TRIALS / 3600.0,
+        "trial_time_split": trial_time_split(stored),
     }
     summary_path = STUDIES / robot / "summary.yaml"
     if summary_path.is_file():
@@ -366,6 +369,24 @@ def bench_recipe(robot: str = "wolfgang", trials: int = 50, jobs: int = 2, seed:
         figures["committed_study_trials"] = summary.trials_complete + summary.trials_failed
         figures["committed_study_wall_h"] = summary.wall_hours
     return figures
+
+
+def trial_time_split(trials: list[FrozenTrial]) -> dict[str, float]:
+    """Where the complete trials' wall time went, as shares of their summed durations (start to
+    complete): the protocol's evaluation (``wall_seconds``), the bias calibration before it
+    (``calibration.wall_seconds``; 0 for a trial without one), and the rest: the sampler's
+    suggestions, the storage's reads and writes, the worker's own Python."""
+    done = [t for t in trials if t.state == TrialState.COMPLETE and t.datetime_start]
+    total = sum((t.datetime_complete - t.datetime_start).total_seconds() for t in done) or 1.0
+    evaluation = sum(t.user_attrs.get("wall_seconds", 0.0) for t in done)
+    calibration = sum(
+        (t.user_attrs.get("calibration") or {}).get("wall_seconds", 0.0) for t in done
+    )
+    return {
+        "evaluation": evaluation / total,
+        "calibration": calibration / total,
+        "sampler_storage_and_rest": 1.0 - (evaluation + calibration) / total,
+    }
 
 
 def _timed_study(robot: str, sampler: str, *, trials: int, jobs: int, seed: int) -> tuple:

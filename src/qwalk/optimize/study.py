@@ -13,6 +13,7 @@ import json
 import logging
 import os
 import socket
+import time
 import warnings
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
@@ -326,11 +327,14 @@ def make_objective(robot: Robot, config: StudyConfig) -> Callable[[optuna.Trial]
 
 
 def _calibrated(trial: optuna.Trial, robot: Robot, params: WalkParams, seed: int) -> WalkParams:
-    """``params`` with the biases its own walk in place asks for; the rounds are recorded."""
+    """``params`` with the biases its own walk in place asks for; the rounds are recorded, and
+    the wall time they took (``qwalk bench --section recipe`` splits a trial's time with it)."""
+    start = time.perf_counter()
     calibration = calibrate_biases(
         robot, params, rounds=TRIAL_ROUNDS, seconds=TRIAL_SECONDS, seed=seed
     )
-    trial.set_user_attr("calibration", calibration.to_dict())
+    wall = round(time.perf_counter() - start, 4)
+    trial.set_user_attr("calibration", {**calibration.to_dict(), "wall_seconds": wall})
     return calibration.params
 
 
