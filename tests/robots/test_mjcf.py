@@ -83,6 +83,16 @@ def test_t1_legs_hang_from_a_held_waist(t1: Robot) -> None:
     assert t1.arm_pose["Waist"] == 0.0
 
 
+def test_legs_hanging_from_a_joint_no_actuator_holds_are_refused(tmp_path: Path) -> None:
+    source = menagerie_model(*T1)
+    text = source.read_text().replace('meshdir="assets"', f'meshdir="{source.parent / "assets"}"')
+    path = tmp_path / "t1_loose_waist.xml"
+    text = text.replace('<position class="t1" name="Waist" joint="Waist"/>', "")
+    path.write_text(re.sub(r'\s+ctrl="[^"]*"', "", text))  # its keyframe has a ctrl per actuator
+    with pytest.raises(RobotError, match=r"hang from the joints \['Waist'\], which no actuator"):
+        load_robot(path)
+
+
 def test_the_ik_freezes_a_held_waist_at_its_angle(t1: Robot) -> None:
     turned = replace(t1, arm_pose={**t1.arm_pose, "Waist": 0.3})
     ik = LegIK(turned, method="newton")

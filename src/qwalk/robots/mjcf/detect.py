@@ -55,6 +55,8 @@ class Foot:
     joints: tuple[str, ...]
     lowest: float
     """[m] world z of its lowest collision point in the standing pose."""
+    hangs_from: tuple[str, ...] = ()
+    """The joints above the leg that both legs share (a waist), held like the arms."""
 
 
 def stand_qpos(model: mujoco.MjModel) -> np.ndarray:
@@ -217,7 +219,7 @@ def _below(path: Path, foot: Foot, held: int) -> Foot:
             f"{path}: below the joints both legs hang from {list(foot.joints[:held])}, a leg has "
             f"{len(joints)} joints {list(joints)}; a leg needs at least {MIN_LEG_JOINTS}"
         )
-    return replace(foot, joints=joints)
+    return replace(foot, joints=joints, hangs_from=foot.joints[:held])
 
 
 def sole_sites(

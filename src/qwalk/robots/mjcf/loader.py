@@ -135,7 +135,9 @@ def load_mjcf_robot(path: str | Path, config: str | Path | None = None) -> Robot
         pressure_sensors=pressure_sensor_names(),
         foot_size=foot_size,
         standing_trunk_height=float(data.xpos[trunk, 2] - ground),
-        arm_pose=override_arm_pose(_arm_pose(model, data, leg_joints), overrides, where),
+        arm_pose=_held(
+            path, feet, override_arm_pose(_arm_pose(model, data, leg_joints), overrides, where)
+        ),
         ik_seed=leg_seed(path, model, data, feet),
         default_params=WalkParams(),
         search_space={},
@@ -228,6 +230,18 @@ def _arm_pose(
         name = model.joint(joint).name
         if name not in in_legs:
             pose[name] = float(data.qpos[model.jnt_qposadr[joint]])
+    return pose
+
+
+def _held(path: Path, feet: dict[str, Foot], pose: dict[str, float]) -> dict[str, float]:
+    """``pose``, checked to hold the joints both legs hang from (the IK freezes them there).
+
+    Raises:
+        RobotError: such a joint has no actuator to hold it.
+    """
+    loose = [name for name in feet["left"].hangs_from if name not in pose]
+    if loose:
+        raise RobotError(f"{path}: the legs hang from the joints {loose}, which no actuator holds")
     return pose
 
 
