@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from _cli import one_line_error
-from _urdf import EFFORT, assert_stands_and_walks, biped_urdf, joint_xml, write
+from _urdf import EFFORT, assert_stands_and_walks, biped_urdf, joint_xml, link_xml, write
 from qwalk.cli.main import main
 from qwalk.envs import QuinticWalkEnv
 from qwalk.errors import RobotError, RobotWarning
@@ -216,3 +216,20 @@ def test_a_missing_mesh_file_is_one_warning_line(
         f"qwalk: warning: {urdf}: 1 collision mesh file(s) not found ('meshes/foot.stl'); "
         "the box of each such link's inertia stands in (without one, capsules to its child joints)"
     ]
+
+
+def test_legs_that_hang_from_a_waist_load_with_the_waist_held(tmp_path: Path) -> None:
+    # The hips hang from a pelvis below a waist yaw joint: both legs' chains start with it.
+    text = biped_urdf().replace("</robot>", "")
+    for side in ("l", "r"):
+        text = text.replace(
+            f'<parent link="torso"/><child link="{side}_hip_yaw_link"/>',
+            f'<parent link="pelvis"/><child link="{side}_hip_yaw_link"/>',
+        )
+    text += link_xml("pelvis", 0.05, (0.02, 0.02, 0.02), collision=None)
+    text += joint_xml("waist", "revolute", "torso", "pelvis", (0.0, 0.0, 0.0), "0 0 1")
+    robot = load_robot(write(tmp_path, text + "</robot>"))
+    assert robot.leg_joints["left"][0] == "l_hip_yaw"
+    assert "waist" not in robot.leg_joints["left"] + robot.leg_joints["right"]
+    assert robot.arm_pose["waist"] == 0.0
+    assert_stands_and_walks(robot)

@@ -10,7 +10,7 @@ at the trunk origin.
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -103,25 +103,32 @@ def find_feet(
     """The left and right foot: named in the overrides, else the lowest leaves at q = 0.
 
     Raises:
-        RobotError: no two feet found or named, a leg of fewer than :data:`MIN_LEG_JOINTS`
-            joints, or legs that share joints.
+        RobotError: no two feet found or named, or a leg of fewer than :data:`MIN_LEG_JOINTS`
+            joints below the ones both legs share (a waist, held like the arms).
     """
     hint = where.name if where else f"{path.name}.yaml"
     named = _named_feet(nodes, overrides, where)
-    feet = _feet_of(nodes, named, where) if named else _lowest_feet(path, nodes, hint)
+    feet = _below_shared(
+        _feet_of(nodes, named, where) if named else _lowest_feet(path, nodes, hint)
+    )
     for side, foot in feet.items():
         if len(foot.joints) < MIN_LEG_JOINTS:
             raise RobotError(
                 f"{path}: the {side} leg to {foot.leaf!r} has {len(foot.joints)} joints "
                 f"{list(foot.joints)}; a leg needs at least {MIN_LEG_JOINTS}"
             )
-    shared = sorted(set(feet["left"].joints) & set(feet["right"].joints))
-    if shared:
-        raise RobotError(
-            f"{path}: the legs share the joints {shared}; the legs must branch at the trunk "
-            f"(name the link below them as trunk in {hint})"
-        )
     return feet
+
+
+def _below_shared(feet: dict[str, Foot]) -> dict[str, Foot]:
+    """The feet with the joints both chains share left out: a waist between the trunk and the
+    hips, which the loader holds like the arms (and the IK freezes at that angle). In a tree the
+    shared joints are the common start of both chains."""
+    left, right = feet["left"].joints, feet["right"].joints
+    held = 0
+    while held < min(len(left), len(right)) and left[held] == right[held]:
+        held += 1
+    return {side: replace(foot, joints=foot.joints[held:]) for side, foot in feet.items()}
 
 
 def _named_feet(
