@@ -17,15 +17,18 @@ trunk_height        [max(lowest h where the stance and a lift of the lowest foot
                     reachable, MIN_TRUNK_HEIGHT_RATIO * H), H]
 foot_distance       [foot width (the feet side by side), the widest reachable stance at the
                     default trunk height, at most the q = 0 sole spacing + 2 H tan(MAX_LEG_SPREAD)]
-foot_rise           [MIN_FOOT_RISE_RATIO * H (at most MAX_DEFAULT_FOOT_RISE), the highest reachable
-                    lift of either foot with the
-                    trunk at H minus that lowest rise (near the top of its range)]
+foot_rise           [MIN_FOOT_RISE_RATIO * H (at most MAX_DEFAULT_FOOT_RISE and the default), the
+                    highest reachable lift of either foot with the trunk at H minus that lowest
+                    rise (near the top of its range; at the default trunk height where the
+                    legs cannot stand that high)]
 trunk_x_offset      ± half the foot length (the centre of mass stays over the sole), as far as
                     reachable at the default trunk height, widened to hold the default
 trunk_y_offset      ± half the foot width, likewise
 trunk_z_movement    [0, half the trunk_height range]: from the middle of the range the trunk can
                     rise to straight legs
 ==================  ==========================================================================
+
+Each range is rounded inwards to 0.1 mm, then widened to hold its default.
 """
 
 from __future__ import annotations
