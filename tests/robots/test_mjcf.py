@@ -205,6 +205,13 @@ def _stands(robot: Robot) -> None:
     env.close()
 
 
+def _walks(robot: Robot, command: tuple[float, float, float]) -> None:
+    """``robot`` walks ``command`` for SECONDS without a fall, MIN_SHARE of the distance ahead."""
+    report = run_walk(robot, None, command, SECONDS)
+    assert not report.fell
+    assert report.displacement[0] >= MIN_SHARE * command[0] * SECONDS
+
+
 @pytest.mark.slow
 def test_g1_stands(g1: Robot) -> None:
     _stands(g1)
@@ -218,30 +225,22 @@ def test_apollo_stands(apollo: Robot) -> None:
 
 @pytest.mark.slow
 def test_g1_walks_with_no_config(g1: Robot) -> None:
-    report = run_walk(g1, None, COMMAND, SECONDS)
-    assert not report.fell
-    assert report.displacement[0] >= MIN_SHARE * COMMAND[0] * SECONDS
+    _walks(g1, COMMAND)
 
 
 @pytest.mark.slow
 def test_apollo_walks_with_no_config(apollo: Robot) -> None:
-    report = run_walk(apollo, None, COMMAND, SECONDS)
-    assert not report.fell
-    assert report.displacement[0] >= MIN_SHARE * COMMAND[0] * SECONDS
+    _walks(apollo, COMMAND)
 
 
 @pytest.mark.slow
 def test_t1_walks_with_no_config(t1: Robot) -> None:
-    report = run_walk(t1, None, T1_COMMAND, SECONDS)
-    assert not report.fell
-    assert report.displacement[0] >= MIN_SHARE * T1_COMMAND[0] * SECONDS
+    _walks(t1, T1_COMMAND)
 
 
 @pytest.mark.slow
 def test_berkeley_walks_with_no_config(berkeley: Robot) -> None:
-    report = run_walk(berkeley, None, T1_COMMAND, SECONDS)
-    assert not report.fell
-    assert report.displacement[0] >= MIN_SHARE * T1_COMMAND[0] * SECONDS
+    _walks(berkeley, T1_COMMAND)
 
 
 @pytest.mark.slow
